@@ -1,0 +1,1 @@
+"""The rgc command-line app."""
