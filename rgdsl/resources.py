@@ -12,7 +12,7 @@ from pathlib import Path
 
 from rgdsl.diag import ConfigError
 
-__all__ = ["shipped_dir", "list_shipped", "resolve"]
+__all__ = ["list_shipped", "resolve", "shipped_dir"]
 
 _KINDS = {"grammars": ".rg", "terrains": ".toml"}
 
@@ -34,7 +34,10 @@ def list_shipped(kind: str) -> list[str]:
 
 
 def resolve(kind: str, name_or_path: str | Path) -> Path:
-    """Path of a shipped file by name, or the given path; raises ``ConfigError`` naming the choices."""
+    """Path of a shipped file by name, or the given path.
+
+    Raises ``ConfigError`` naming the shipped choices when neither exists.
+    """
     text = str(name_or_path)
     path = Path(text)
     suffix = _KINDS[kind]

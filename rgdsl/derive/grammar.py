@@ -23,7 +23,7 @@ from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Span
 
-__all__ = ["ComponentType", "Grammar", "Symbol", "HASH_SCHEME"]
+__all__ = ["HASH_SCHEME", "ComponentType", "Grammar", "Symbol"]
 
 #: Bumped whenever the content-hash computation changes meaning.
 HASH_SCHEME = "rg-grammar-v1"
@@ -92,9 +92,7 @@ class Grammar:
                 "start": self.start,
                 "max_steps": self.max_steps,
                 "version": self.version,
-                "symbols": sorted(
-                    (s.name, s.kind, s.terminal) for s in self.symbols
-                ),
+                "symbols": sorted((s.name, s.kind, s.terminal) for s in self.symbols),
                 "rules": [_plain(r) for r in self.rules],
             },
             sort_keys=True,
