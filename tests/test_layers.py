@@ -1,0 +1,74 @@
+"""The pipeline's import direction: a lower stage never imports a higher one.
+
+text → grammar → design → robot → MJCF → evaluation → search; ``cli`` sits on top and nothing
+imports it. Checked statically from each module's import statements, so the test is cheap and
+catches a shortcut the moment it is written.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1] / "rgdsl"
+
+#: package -> packages it must never import
+FORBIDDEN: dict[str, set[str]] = {
+    "diag": {
+        "lang",
+        "derive",
+        "robot",
+        "terrain",
+        "mjcf",
+        "control",
+        "exec",
+        "search",
+        "store",
+        "cli",
+    },
+    "derive": {"lang", "robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
+    "lang": {"robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
+    "robot": {"lang", "mjcf", "control", "exec", "search", "store", "cli"},
+    "terrain": {"derive", "lang", "robot", "mjcf", "control", "exec", "search", "store", "cli"},
+    "mjcf": {"lang", "control", "exec", "search", "store", "cli"},
+    "control": {"lang", "derive", "robot", "terrain", "mjcf", "exec", "search", "store", "cli"},
+    "exec": {"search", "store", "cli"},
+    "search": {"exec", "mjcf", "control", "cli"},
+    "store": {"exec", "mjcf", "control", "search", "cli"},
+}
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text())
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+    return {n.split(".")[1] for n in names if n.startswith("rgdsl.") and n.count(".") >= 1}
+
+
+@pytest.mark.parametrize("package", sorted(FORBIDDEN))
+def test_package_respects_the_pipeline_direction(package: str) -> None:
+    base = ROOT / package
+    files = (
+        [base.with_suffix(".py")]
+        if base.with_suffix(".py").exists()
+        else sorted(base.rglob("*.py"))
+    )
+    offenders = {
+        f"{f.relative_to(ROOT.parent)} imports rgdsl.{dep}"
+        for f in files
+        for dep in _imports(f) & FORBIDDEN[package]
+    }
+    assert not offenders, sorted(offenders)
+
+
+def test_mujoco_and_torch_stay_out_of_the_front_end() -> None:
+    for package in ("lang", "derive"):
+        for f in (ROOT / package).rglob("*.py"):
+            text = f.read_text()
+            assert "import mujoco" not in text and "import torch" not in text, f
