@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The main job on a fresh machine: install rgdsl, run a small Graph Heuristic Search on flat
+# ground with the quick evaluator profile, and write what it found to out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python3 -m venv .venv
+.venv/bin/pip install -q .
+mkdir -p out
+.venv/bin/rgc search standard --terrain flat --algo ghs -n "${ITERATIONS:-12}" --profile quick \
+  --seed 0 --store out/run.sqlite
+.venv/bin/rgc best out/run.sqlite -k 3 -o out/best
+.venv/bin/rgc plot out/run.sqlite -o out/curve.png
+best=$(ls out/best/*.json | head -n 1)
+.venv/bin/rgc inspect "$best"
+.venv/bin/rgc render "$best" --terrain flat -o out/best.png || echo "(rendering skipped: no OpenGL backend)"
+echo "done: out/best/ (design files), out/curve.png (search curve), out/run.sqlite (every evaluation)"
