@@ -225,6 +225,7 @@ class _Digraph:
     nodes: dict[str, _Node] = field(default_factory=dict)
     edges: list[_Edge] = field(default_factory=list)
     subgraphs: dict[str, Span] = field(default_factory=dict)
+    bad_values: bool = False  # an attribute value was rejected: skip follow-on rule checks
 
 
 @dataclass
@@ -462,6 +463,8 @@ class _Parser:
             try:
                 out[key.text] = _Attr(parser(value.text), where)
             except _BadValue as err:
+                if self.graph is not None:
+                    self.graph.bad_values = True
                 self.diags.append(
                     _diag(
                         "RG160",
@@ -883,6 +886,8 @@ def import_dot(
         if g.name is not None:
             seen[g.name] = g.span
         builder.collect_symbols(g)
+        if g.bad_values:  # already reported; its rule would only add follow-on errors
+            continue
         rule = builder.build_rule(g)
         if rule is not None:
             rules.append(rule)

@@ -1,0 +1,56 @@
+"""``rgc import-dot``: convert an original RoboGrammar ``.dot`` grammar into ``.rg`` source.
+
+The DOT file is imported (every problem reported as ``file:line:col: error[RGxxx]: ...``) and
+the compiled grammar printed back as canonical ``.rg`` text, to stdout or to ``-o OUT.rg``.
+Warnings (an ignored attribute, a rule whose semantics may differ) go to stderr and do not
+change the exit code; any error exits 1 and writes nothing.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from rgdsl.lang import dot_import
+from rgdsl.lang.unparse import grammar_to_rg
+
+
+@click.command("import-dot")
+@click.argument("dot_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Write the .rg source here instead of stdout.",
+)
+@click.option("--name", default=None, help="Grammar name (default: the DOT file's stem).")
+def import_dot_cmd(dot_file: Path, output: Path | None, name: str | None) -> None:
+    """Import DOT_FILE (the original RoboGrammar format) and print it as .rg source."""
+    try:
+        text = dot_file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        click.echo(f"{dot_file}: error: cannot read the file: {err}", err=True)
+        sys.exit(1)
+    grammar, diagnostics = dot_import.import_dot(text, path=str(dot_file), name=name)
+    for diagnostic in diagnostics:
+        click.echo(str(diagnostic), err=True)
+    if grammar is None:
+        errors = sum(1 for d in diagnostics if d.is_error)
+        click.echo(f"{dot_file}: {errors} error(s); nothing written", err=True)
+        sys.exit(1)
+    source = grammar_to_rg(
+        grammar,
+        comment=f"Imported from {dot_file.name} (original RoboGrammar DOT) by rgc import-dot.",
+    )
+    if output is None:
+        click.echo(source, nl=False)
+    else:
+        output.write_text(source, encoding="utf-8")
+        click.echo(f"wrote {output} ({len(grammar.rules)} rules)", err=True)
+
+
+#: The name cli/main.py's COMMANDS table looks up.
+import_dot = import_dot_cmd

@@ -1,0 +1,446 @@
+"""Print a compiled :class:`Grammar` back as canonical, readable ``.rg`` source.
+
+This is how a grammar imported from the original's DOT files (or built in Python) becomes a
+``.rg`` file a person can read and edit: ``rgc import-dot`` is the DOT importer followed by
+:func:`grammar_to_rg`. The text follows ``docs/language.md`` and compiles back to a grammar
+equal to the input (the round trip is tested on every shipped original grammar).
+
+What the printer decides, and why
+---------------------------------
+- Symbols are declared in the grammar's own order (consecutive symbols of one kind share a
+  line), so the recompiled symbol table is the same tuple.
+- Terminal labels become component types, one per distinct ``(symbol, attributes)``. A type
+  the grammar already names (``type_name`` of a label compiled from ``.rg``) keeps its name;
+  otherwise the name comes from where the attributes first appear: ``make_X`` refinements give
+  ``X``, a created node or the edge into it gives the node's name (``limb_mount``,
+  ``limb_mount_joint``), anything else ``RULE_NODE``. Only non-default attributes are printed
+  (a joint's ``type`` always is), with units (``m``, ``deg``, ``kg/m``, ``N*m``).
+- A rule that is exactly the expansion of the one-line refinement sugar prints as
+  ``rule r: A => B``; every other rule prints as ``rule r { lhs {...} rhs {...} }`` with every
+  node declared, in order, before the edges.
+- Two consecutive created edges between the same nodes with the same label, the second
+  mirrored, print as one ``mirrored`` edge; a lone mirrored edge as ``{ mirror: true }``.
+- Numbers print exactly: the shortest ``repr`` (``3`` for ``3.0``). Angles print in degrees
+  rounded to 12 significant digits when that converts back to the very same radians,
+  otherwise in ``rad``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.grammar import Grammar, Symbol
+from rgdsl.derive.rule import EdgeLabel, NodeLabel, RhsEdge, Rule
+from rgdsl.diag import Diagnostic, GrammarError, Severity
+
+__all__ = ["KEYWORDS", "format_angle", "format_number", "grammar_to_rg"]
+
+#: Reserved words of ``.rg`` (docs/language.md, "Lexical structure").
+KEYWORDS = frozenset(
+    "rg grammar start max_steps node edge terminal link joint rule lhs rhs as mirrored about "
+    "from true false".split()
+)
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_INDENT = "  "
+
+
+def format_number(value: float) -> str:
+    """Shortest text that reads back as exactly ``value`` (``3`` for 3.0, ``0.15``, ``1e-05``)."""
+    text = repr(float(value))
+    if text.endswith(".0"):
+        text = text[:-2]
+    return text
+
+
+def format_angle(radians: float) -> str:
+    """An angle with its unit: whole-looking degrees when exact, else radians.
+
+    Degrees are accepted only if they convert back to the same float both ways a compiler
+    might convert them (``math.radians`` and ``deg * pi / 180``).
+
+    Examples
+    --------
+    >>> format_angle(math.pi / 2), format_angle(-math.radians(60)), format_angle(0.1)
+    ('90 deg', '-60 deg', '0.1 rad')
+    """
+    deg = float(f"{math.degrees(radians):.12g}")
+    if math.radians(deg) == radians and deg * math.pi / 180.0 == radians:
+        return f"{format_number(deg)} deg"
+    return f"{format_number(radians)} rad"
+
+
+def _vec(values: Iterable[float]) -> str:
+    return "[" + ", ".join(format_number(v) for v in values) + "]"
+
+
+def _link_items(attrs: LinkAttrs) -> list[str]:
+    d = LinkAttrs()
+    items = []
+    if attrs.shape != d.shape:
+        items.append(f"shape: {attrs.shape}")
+    for name, unit in (("length", " m"), ("radius", " m"), ("density", " kg/m"), ("friction", "")):
+        value = getattr(attrs, name)
+        if value != getattr(d, name):
+            items.append(f"{name}: {format_number(value)}{unit}")
+    if attrs.color != d.color:
+        items.append(f"color: {_vec(attrs.color)}")
+    if attrs.base != d.base:
+        items.append(f"base: {'true' if attrs.base else 'false'}")
+    return items or [f"shape: {attrs.shape}"]
+
+
+def _joint_items(attrs: JointAttrs) -> list[str]:
+    d = JointAttrs()
+    items = [f"type: {attrs.type}"]
+    if attrs.offset != d.offset:
+        items.append(f"offset: {format_number(attrs.offset)}")
+    if attrs.rotation_angle != 0.0:
+        items.append(
+            f"rotation: {format_angle(attrs.rotation_angle)} about {_vec(attrs.rotation_axis)}"
+        )
+    if attrs.axis != d.axis:
+        items.append(f"axis: {_vec(attrs.axis)}")
+    for name, unit in (("kp", ""), ("kd", ""), ("torque", " N*m")):
+        value = getattr(attrs, name)
+        if value != getattr(d, name):
+            items.append(f"{name}: {format_number(value)}{unit}")
+    if attrs.control != d.control:
+        items.append(f"control: {attrs.control}")
+    if attrs.limits is not None:
+        lo, hi = attrs.limits
+        items.append(f"limits: [{format_angle(lo)}, {format_angle(hi)}]")
+    if attrs.color != d.color:
+        items.append(f"color: {_vec(attrs.color)}")
+    return items
+
+
+def _override_items(overrides: tuple[tuple[str, object], ...]) -> list[str]:
+    """Per-node link overrides, ``(field, SI value)`` pairs, as ``.rg`` attribute items."""
+    units = {"length": " m", "radius": " m", "density": " kg/m"}
+    items = []
+    for key, value in overrides:
+        if key == "color":
+            items.append(f"color: {_vec(value)}")  # type: ignore[arg-type]
+        elif key == "base":
+            items.append(f"base: {'true' if value else 'false'}")
+        elif key == "shape":
+            items.append(f"shape: {value}")
+        else:
+            items.append(f"{key}: {format_number(value)}{units.get(key, '')}")  # type: ignore[arg-type]
+    return items
+
+
+def _fail(message: str) -> GrammarError:
+    return GrammarError(message, [Diagnostic("RG169", Severity.ERROR, message)])
+
+
+def _check_ident(name: str, what: str) -> str:
+    if not _IDENT.match(name) or name in KEYWORDS:
+        raise _fail(
+            f"cannot print {what} {name!r} as .rg: it is not an identifier "
+            f"([A-Za-z_][A-Za-z0-9_]*) or it is a keyword; rename it before printing"
+        )
+    return name
+
+
+@dataclass(frozen=True)
+class _TypeKey:
+    kind: str  # "link" or "joint"
+    symbol: str
+    attrs: LinkAttrs | JointAttrs
+
+
+class _Printer:
+    def __init__(self, grammar: Grammar) -> None:
+        self.g = grammar
+        self.taken: set[str] = set(KEYWORDS) | {s.name for s in grammar.symbols}
+        self.types: dict[_TypeKey, str] = {}
+        self.terminal_counts = {
+            kind: sum(1 for s in grammar.symbols if s.kind == kind and s.terminal)
+            for kind in ("node", "edge")
+        }
+        self.declared = {s.name for s in grammar.symbols}
+        self._name_types()
+
+    # component types -------------------------------------------------------------------------
+    def _unique(self, base: str) -> str:
+        base = re.sub(r"[^A-Za-z0-9_]", "_", base) or "t"
+        if not re.match(r"[A-Za-z_]", base):
+            base = f"t_{base}"
+        name, n = base, 2
+        while name in self.taken:
+            name, n = f"{base}_{n}", n + 1
+        self.taken.add(name)
+        return name
+
+    def _add_type(self, key: _TypeKey, preferred: str | None, fallback: str) -> None:
+        if key in self.types:
+            return
+        existing = {t.name: t for t in self.g.types}
+        if preferred and preferred in existing and preferred not in self.types.values():
+            t = existing[preferred]
+            if t.attrs == key.attrs and t.symbol == key.symbol:
+                self.taken.add(preferred)
+                self.types[key] = preferred
+                return
+        self.types[key] = self._unique(fallback)
+
+    def _name_types(self) -> None:
+        for rule in self.g.rules:
+            short = rule.name[5:] if rule.name.startswith("make_") else rule.name
+            refinement = _refinement(rule) is not None
+            for node in rule.rhs_nodes:
+                label = node.label
+                if label is None or label.link is None:
+                    continue
+                if refinement:
+                    fallback = short
+                elif node.lhs_index is None and node.name not in self.declared:
+                    fallback = node.name
+                else:
+                    fallback = f"{short}_{node.name}"
+                self._add_type(
+                    _TypeKey("link", label.symbol, label.link), label.type_name, fallback
+                )
+            for edge in rule.rhs_edges:
+                elabel = edge.label
+                if elabel is None or elabel.joint is None or elabel.symbol is None:
+                    continue
+                dst = rule.rhs_nodes[edge.target]
+                if refinement:
+                    fallback = short
+                elif dst.lhs_index is None and dst.name not in self.declared:
+                    fallback = f"{dst.name}_joint"
+                else:
+                    fallback = f"{short}_joint"
+                self._add_type(
+                    _TypeKey("joint", elabel.symbol, elabel.joint), elabel.type_name, fallback
+                )
+
+    def node_target(self, label: NodeLabel) -> str:
+        if label.link is None:
+            return _check_ident(label.symbol, "node symbol")
+        return self.types[_TypeKey("link", label.symbol, label.link)]
+
+    def edge_target(self, label: EdgeLabel) -> str | None:
+        if label.symbol is None:
+            return None
+        if label.joint is None:
+            return _check_ident(label.symbol, "edge symbol")
+        return self.types[_TypeKey("joint", label.symbol, label.joint)]
+
+    # sections --------------------------------------------------------------------------------
+    def header(self, comment: str | None) -> list[str]:
+        lines = [f"rg {self.g.version}"]
+        if comment:
+            lines += [f"# {c}".rstrip() for c in comment.splitlines()]
+        lines += [
+            "",
+            f"grammar {_check_ident(self.g.name, 'grammar name')}",
+            f"start {_check_ident(self.g.start, 'start symbol')}",
+            f"max_steps {self.g.max_steps}",
+        ]
+        return lines
+
+    def symbols(self) -> list[str]:
+        lines: list[str] = []
+        run: list[Symbol] = []
+
+        def flush() -> None:
+            if run:
+                prefix = ("terminal " if run[0].terminal else "") + run[0].kind
+                names = ", ".join(s.name for s in run)
+                lines.append(f"{prefix} {names}")
+                run.clear()
+
+        for s in self.g.symbols:
+            terminal_ok = s.terminal and s.name in ("link", "joint")
+            if not terminal_ok:
+                _check_ident(s.name, f"{s.kind} symbol")
+            if run and (run[0].kind, run[0].terminal) != (s.kind, s.terminal):
+                flush()
+            run.append(s)
+        flush()
+        return lines
+
+    def component_types(self) -> list[str]:
+        lines = []
+        ordered = sorted(self.types.items(), key=lambda item: item[0].kind != "link")
+        for key, name in ordered:
+            kind = "node" if key.kind == "link" else "edge"
+            sym = "" if self.terminal_counts[kind] == 1 else f": {key.symbol}"
+            items = (
+                _link_items(key.attrs)  # type: ignore[arg-type]
+                if key.kind == "link"
+                else _joint_items(key.attrs)  # type: ignore[arg-type]
+            )
+            lines.append(f"{key.kind} {name}{sym} {{ {', '.join(items)} }}")
+        return lines
+
+    def rule(self, rule: Rule) -> list[str]:
+        _check_ident(rule.name, "rule name")
+        ref = _refinement(rule)
+        if ref is not None:
+            source, label = ref
+            target = (
+                self.node_target(label)  # type: ignore[arg-type]
+                if isinstance(label, NodeLabel)
+                else self.edge_target(label)
+            )
+            return [f"rule {rule.name}: {source} => {target}"]
+
+        lhs_names, rhs_names = _local_names(rule)
+        lhs = [
+            n if p.symbol is None else f"{n}: {p.symbol}"
+            for n, p in zip(lhs_names, rule.lhs_nodes, strict=True)
+        ]
+        for e in rule.lhs_edges:
+            text = f"{lhs_names[e.source]} -> {lhs_names[e.target]}"
+            if e.symbol is not None:
+                text += f": {_check_ident(e.symbol, 'edge symbol')}"
+            if e.name is not None:
+                text += f" as {_check_ident(e.name, 'edge name')}"
+            lhs.append(text)
+
+        rhs = []
+        for name, node in zip(rhs_names, rule.rhs_nodes, strict=True):
+            text = name
+            if node.label is not None:
+                text += f": {self.node_target(node.label)}"
+            if node.overrides:
+                text += f" {{ {', '.join(_override_items(node.overrides))} }}"
+            rhs.append(text)
+        edges = list(rule.rhs_edges)
+        i = 0
+        while i < len(edges):
+            e = edges[i]
+            text = f"{rhs_names[e.source]} -> {rhs_names[e.target]}"
+            if e.label is None:
+                text += f" as {_check_ident(e.name or '', 'preserved edge name')}"
+                rhs.append(text)
+                i += 1
+                continue
+            target = self.edge_target(e.label)
+            if target is not None:
+                text += f": {target}"
+            if i + 1 < len(edges) and _is_mirror_pair(e, edges[i + 1]):
+                text += " mirrored"
+                i += 2
+            else:
+                if e.label.mirror:
+                    text += " { mirror: true }"
+                i += 1
+            if e.name is not None:
+                text += f" as {_check_ident(e.name, 'edge name')}"
+            rhs.append(text)
+        return [
+            f"rule {rule.name} {{",
+            *_block("lhs", lhs),
+            *_block("rhs", rhs),
+            "}",
+        ]
+
+
+def _block(keyword: str, statements: list[str]) -> list[str]:
+    if len(statements) <= 1:
+        return [f"{_INDENT}{keyword} {{ {' '.join(statements)} }}".replace("{  }", "{ }")]
+    return [f"{_INDENT}{keyword} {{", *(f"{_INDENT * 2}{s}" for s in statements), f"{_INDENT}}}"]
+
+
+def _is_mirror_pair(a: RhsEdge, b: RhsEdge) -> bool:
+    return (
+        a.label is not None
+        and b.label is not None
+        and a.name is None
+        and b.name is None
+        and (a.source, a.target) == (b.source, b.target)
+        and not a.label.mirror
+        and b.label.mirror
+        and a.label.symbol is not None
+        and (a.label.symbol, a.label.joint) == (b.label.symbol, b.label.joint)
+    )
+
+
+def _refinement(rule: Rule) -> tuple[str, NodeLabel | EdgeLabel] | None:
+    """``(source symbol, target label)`` if ``rule`` is exactly a one-line refinement."""
+    if (
+        len(rule.lhs_nodes) == 1
+        and not rule.lhs_edges
+        and rule.lhs_nodes[0].symbol is not None
+        and len(rule.rhs_nodes) == 1
+        and not rule.rhs_edges
+    ):
+        node = rule.rhs_nodes[0]
+        if node.lhs_index == 0 and node.label is not None and not node.overrides:
+            return rule.lhs_nodes[0].symbol, node.label
+    if (
+        len(rule.lhs_nodes) == 2
+        and all(n.symbol is None for n in rule.lhs_nodes)
+        and len(rule.lhs_edges) == 1
+        and len(rule.rhs_nodes) == 2
+        and len(rule.rhs_edges) == 1
+    ):
+        le, re_ = rule.lhs_edges[0], rule.rhs_edges[0]
+        kept_ok = all(
+            n.lhs_index == i and n.label is None and not n.overrides
+            for i, n in enumerate(rule.rhs_nodes)
+        )
+        if (
+            kept_ok
+            and (le.source, le.target, le.name) == (0, 1, None)
+            and le.symbol is not None
+            and (re_.source, re_.target, re_.name) == (0, 1, None)
+            and re_.label is not None
+            and re_.label.symbol is not None
+            and not re_.label.mirror
+        ):
+            return le.symbol, re_.label
+    return None
+
+
+def _local_names(rule: Rule) -> tuple[list[str], list[str]]:
+    """Printable local node names: valid, not keywords, unique; kept nodes share the LHS name."""
+    used: set[str] = set()
+
+    def fresh(name: str) -> str:
+        base = re.sub(r"[^A-Za-z0-9_]", "_", name) or "n"
+        if not re.match(r"[A-Za-z_]", base):
+            base = f"n_{base}"
+        if base in KEYWORDS:
+            base = f"{base}_node"
+        out, k = base, 2
+        while out in used:
+            out, k = f"{base}_{k}", k + 1
+        used.add(out)
+        return out
+
+    lhs = [fresh(n.name) for n in rule.lhs_nodes]
+    rhs = [lhs[n.lhs_index] if n.lhs_index is not None else fresh(n.name) for n in rule.rhs_nodes]
+    return lhs, rhs
+
+
+def grammar_to_rg(grammar: Grammar, *, comment: str | None = None) -> str:
+    """The ``.rg`` source of ``grammar``; ``comment`` (lines) goes under the version pragma.
+
+    Raises :class:`GrammarError` (RG169) if a rule, symbol or edge name cannot be written as a
+    ``.rg`` identifier.
+    """
+    p = _Printer(grammar)
+    out = p.header(comment)
+    out += ["", *p.symbols()]
+    types = p.component_types()
+    if types:
+        out += ["", *types]
+    previous_one_line = False
+    for rule in grammar.rules:
+        lines = p.rule(rule)
+        one_line = len(lines) == 1
+        if not (one_line and previous_one_line):
+            out.append("")
+        out += lines
+        previous_one_line = one_line
+    return "\n".join(out) + "\n"
