@@ -1,0 +1,134 @@
+"""What every controller provides, what it returns, and how to find one by name.
+
+A controller turns an ``MjModel`` and an initial state into an episode: the inputs it chose
+and the reward the main sim earned. It knows nothing of grammars or robots. Controllers are
+plugins in the ``rgdsl.controllers`` entry-point group; rgdsl registers its own there.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib.metadata import entry_points
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from rgdsl.diag import PluginError
+
+if TYPE_CHECKING:
+    import mujoco
+
+__all__ = [
+    "ENTRY_POINT_GROUP",
+    "ControlResult",
+    "Controller",
+    "ProgressFn",
+    "available_controllers",
+    "get_controller",
+]
+
+ENTRY_POINT_GROUP = "rgdsl.controllers"
+
+#: ``progress(done, total)`` in control steps; called from the optimising thread.
+ProgressFn = Callable[[int, int], None]
+
+
+@dataclass
+class ControlResult:
+    """One optimised episode.
+
+    Attributes
+    ----------
+    rewards : ndarray, shape (T·interval,)
+        Main-sim reward after every sim step (shorter when the episode stopped early).
+    mean_reward : float
+        Mean of ``rewards``: the design's score. NaN when invalid.
+    controls : ndarray, shape (T, nu)
+        The input applied at each control step.
+    valid : bool
+        False when the sim diverged or the result is above the bound; ``reason`` says why.
+    reason : str
+        Empty when valid.
+    sim_steps : int
+        Sim steps taken, rollouts included.
+    timings : dict of str to float
+        Seconds spent in each phase (``sample``, ``rollout``, ``score``, ``main``, ``total``).
+    diverged_samples : int
+        Rollouts that diverged and got weight 0.
+    control_interval : int
+        Sim steps per control input.
+    """
+
+    rewards: np.ndarray
+    mean_reward: float
+    controls: np.ndarray
+    valid: bool
+    reason: str = ""
+    sim_steps: int = 0
+    timings: dict[str, float] = field(default_factory=dict)
+    diverged_samples: int = 0
+    control_interval: int = 1
+
+    @property
+    def steps_per_second(self) -> float:
+        """Sim steps per wall-clock second over the whole optimisation."""
+        total = self.timings.get("total", 0.0)
+        return self.sim_steps / total if total > 0 else float("nan")
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A model-predictive controller that can be looked up by name.
+
+    Attributes
+    ----------
+    name : str
+        Its entry-point name.
+    Config : type
+        Its frozen config dataclass.
+    """
+
+    name: str
+    Config: type
+
+    def optimise(
+        self,
+        model: mujoco.MjModel,
+        initial_state: np.ndarray,
+        *,
+        config: Any,
+        seed: int,
+        progress: ProgressFn | None = None,
+    ) -> ControlResult:
+        """Run one episode from ``initial_state`` (FULLPHYSICS) and report it; never raises
+        for a diverging sim (that is an invalid result)."""
+        ...
+
+
+def available_controllers() -> dict[str, str]:
+    """Installed controller names → their ``module:attribute`` (imports nothing)."""
+    return {ep.name: ep.value for ep in entry_points(group=ENTRY_POINT_GROUP)}
+
+
+def get_controller(name: str) -> Controller:
+    """An instance of the controller registered as ``name``.
+
+    Raises
+    ------
+    PluginError
+        When no such controller is installed, or it does not load or fit the protocol.
+    """
+    eps = {ep.name: ep for ep in entry_points(group=ENTRY_POINT_GROUP)}
+    if name not in eps:
+        names = ", ".join(sorted(eps)) or "(none)"
+        raise PluginError(f"{name!r} is not an installed controller. Available: {names}.")
+    try:
+        obj = eps[name].load()()
+    except Exception as err:
+        raise PluginError(f"controller {name!r} ({eps[name].value}) failed to load: {err}") from err
+    if not isinstance(obj, Controller):
+        raise PluginError(
+            f"controller {name!r} ({eps[name].value}) lacks name, Config or optimise()."
+        )
+    return obj
