@@ -1,1 +1,77 @@
-"""rgdsl.derive."""
+"""rgdsl.derive: compiled grammars, design graphs, matching, rewriting and derivations.
+
+Depends on networkx only (no parser, no robot): rules can be built directly in Python.
+"""
+
+from __future__ import annotations
+
+from rgdsl.derive.apply import apply_rule
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.derivation import (
+    Derivation,
+    Step,
+    derive,
+    iter_derivation,
+    random_derivation,
+    replay,
+    replay_indices,
+)
+from rgdsl.derive.design import initial_graph, is_complete, nonterminals, ordered_edges
+from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
+from rgdsl.derive.hashing import (
+    HASH_VERSION,
+    ExactKeyTable,
+    canonical_hash,
+    hash_is_exact,
+    same_design,
+)
+from rgdsl.derive.match import (
+    Match,
+    applicable_matches,
+    applicable_rules,
+    first_applicable_match,
+    is_applicable,
+    iter_matches,
+)
+from rgdsl.derive.rule import EdgeLabel, NodeLabel, PatternEdge, PatternNode, RhsEdge, RhsNode, Rule
+from rgdsl.diag import DeriveError, NoMatchError
+
+__all__ = [
+    "HASH_VERSION",
+    "ComponentType",
+    "Derivation",
+    "DeriveError",
+    "EdgeLabel",
+    "ExactKeyTable",
+    "Grammar",
+    "JointAttrs",
+    "LinkAttrs",
+    "Match",
+    "NoMatchError",
+    "NodeLabel",
+    "PatternEdge",
+    "PatternNode",
+    "RhsEdge",
+    "RhsNode",
+    "Rule",
+    "Step",
+    "Symbol",
+    "applicable_matches",
+    "applicable_rules",
+    "apply_rule",
+    "canonical_hash",
+    "derive",
+    "first_applicable_match",
+    "hash_is_exact",
+    "initial_graph",
+    "is_applicable",
+    "is_complete",
+    "iter_derivation",
+    "iter_matches",
+    "nonterminals",
+    "ordered_edges",
+    "random_derivation",
+    "replay",
+    "replay_indices",
+    "same_design",
+]

@@ -1,0 +1,155 @@
+"""Applying a rule at a match: the original's rewriting, with its exact ordering (§1.6).
+
+The result lists
+
+- nodes: untouched host nodes (old order), then kept nodes (LHS order), then created nodes
+  (RHS order);
+- edges: host edges the match did not capture (old order), then the preserved edges (for each
+  preserved RHS edge in RHS order, every host edge its LHS edge captured, in edge order,
+  re-attached between the RHS endpoints with its own label), then created edges (RHS order).
+
+Node ids and edge keys are renumbered to these positions, so the next match search sees the
+same "first" node the original would. A kept node's label becomes its RHS label when the
+rule gives one, then the RHS overrides are applied to its link attributes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import networkx as nx
+
+from rgdsl.derive.match import Match, is_applicable
+from rgdsl.derive.rule import EdgeLabel, NodeLabel, Rule
+from rgdsl.diag import DeriveError
+
+__all__ = ["apply_rule"]
+
+
+@dataclass(frozen=True)
+class _Plan:
+    kept: tuple[int, ...]  # LHS indices of kept nodes, LHS order
+    kept_rhs: tuple[int, ...]  # their RHS indices
+    created: tuple[int, ...]  # RHS indices of created nodes, RHS order
+    slot: tuple[int, ...]  # RHS index -> position among (kept + created)
+    preserved: tuple[tuple[int, int], ...]  # (RHS edge index, LHS edge index), RHS order
+    created_edges: tuple[int, ...]  # RHS edge indices, RHS order
+
+
+def _make_plan(rule: Rule) -> _Plan:
+    kept = rule.kept
+    kept_rhs = tuple(rule.rhs_index_of(i) for i in kept)
+    created = rule.created
+    slot = [0] * len(rule.rhs_nodes)
+    for pos, r in enumerate(kept_rhs + created):
+        slot[r] = pos
+    lhs_by_name = {pe.name: j for j, pe in enumerate(rule.lhs_edges) if pe.name is not None}
+    preserved = []
+    created_edges = []
+    for r, e in enumerate(rule.rhs_edges):
+        if e.name is not None and e.name in lhs_by_name:
+            preserved.append((r, lhs_by_name[e.name]))
+        elif e.label is None:
+            raise DeriveError(
+                f"rule {rule.name!r}: right-hand edge {e.name or r!r} has no label and no "
+                f"left-hand edge of the same name to preserve; give it a symbol or name an "
+                f"LHS edge"
+            )
+        else:
+            created_edges.append(r)
+    return _Plan(kept, kept_rhs, created, tuple(slot), tuple(preserved), tuple(created_edges))
+
+
+_PLANS: dict[int, tuple[Rule, _Plan]] = {}
+
+
+def _plan(rule: Rule) -> _Plan:
+    entry = _PLANS.get(id(rule))
+    if entry is None or entry[0] is not rule:
+        entry = (rule, _make_plan(rule))
+        _PLANS[id(rule)] = entry
+    return entry[1]
+
+
+def _kept_label(rule: Rule, r: int, old: NodeLabel) -> NodeLabel:
+    rhs = rule.rhs_nodes[r]
+    label = rhs.label if rhs.label is not None else old
+    if rhs.overrides:
+        if label.link is None:
+            raise DeriveError(
+                f"rule {rule.name!r}: node {rhs.name!r} overrides link attributes but is a "
+                f"nonterminal {label.symbol!r}; retype it to a link type first"
+            )
+        label = replace(label, link=label.link.with_values(**dict(rhs.overrides)))
+    return label
+
+
+def apply_rule(
+    G: nx.MultiDiGraph, rule: Rule, match: Match, *, step: int | None = None, check: bool = True
+) -> nx.MultiDiGraph:
+    """Rewrite ``G`` at ``match`` and return the new design graph (``G`` is not modified).
+
+    Parameters
+    ----------
+    G, rule, match
+        The host graph, the rule and one of its matches in ``G``.
+    step
+        Recorded as provenance (``"step"``) on the nodes the rule creates.
+    check
+        Refuse a match that breaks the dangling condition (raises :class:`DeriveError`).
+    """
+    if check and not is_applicable(rule, G, match):
+        raise DeriveError(
+            f"rule {rule.name!r} cannot apply at nodes {list(match.nodes)}: a node it deletes "
+            f"still has other edges (dangling condition); choose one of applicable_matches()"
+        )
+    plan = _plan(rule)
+    nodes = G._node
+    matched = set(match.nodes)
+    n = len(nodes)
+    new_id = [-1] * n
+    out = nx.MultiDiGraph()
+    add_node = out.add_node
+    pos = 0
+    for v in range(n):
+        if v not in matched:
+            new_id[v] = pos
+            add_node(pos, **nodes[v])
+            pos += 1
+    rhs_id = [0] * len(rule.rhs_nodes)
+    for i, r in zip(plan.kept, plan.kept_rhs, strict=True):
+        v = match.nodes[i]
+        new_id[v] = pos
+        rhs_id[r] = pos
+        attrs = dict(nodes[v])
+        attrs["label"] = _kept_label(rule, r, attrs["label"])
+        add_node(pos, **attrs)
+        pos += 1
+    for r in plan.created:
+        rhs = rule.rhs_nodes[r]
+        if rhs.label is None:
+            raise DeriveError(f"rule {rule.name!r}: created node {rhs.name!r} has no label")
+        label = rhs.label
+        if rhs.overrides:
+            label = _kept_label(rule, r, label)
+        rhs_id[r] = pos
+        prov = {"rule": rule.name} if step is None else {"rule": rule.name, "step": step}
+        add_node(pos, label=label, name=rhs.name, **prov)
+        pos += 1
+
+    captured = {k for keys in match.edges for k in keys}
+    edges: list[tuple[int, int, EdgeLabel]] = []
+    for u, v, k, d in sorted(G.edges(keys=True, data="label"), key=lambda e: e[2]):
+        if k not in captured:
+            edges.append((new_id[u], new_id[v], d))
+    if plan.preserved:
+        labels = {k: d for _, _, k, d in G.edges(keys=True, data="label") if k in captured}
+        for r, j in plan.preserved:
+            e = rule.rhs_edges[r]
+            for k in match.edges[j]:
+                edges.append((rhs_id[e.source], rhs_id[e.target], labels[k]))
+    for r in plan.created_edges:
+        e = rule.rhs_edges[r]
+        edges.append((rhs_id[e.source], rhs_id[e.target], e.label))  # type: ignore[arg-type]
+    out.add_edges_from((u, v, k, {"label": d}) for k, (u, v, d) in enumerate(edges))
+    return out

@@ -1,0 +1,169 @@
+"""Unfolding a design graph into a :class:`~rgdsl.robot.model.Robot` (original-semantics §2.1).
+
+Root
+    The first node (in node order) whose link has ``base=True``; otherwise start at node 0 and
+    follow the source of the *first* incoming edge (edge order) at most ``|E|`` times.
+Traversal
+    Breadth-first from the root with a FIFO queue. Popping an entry appends a link (so link
+    index = pop order); then every outgoing edge of that node, **in edge order**, pushes one
+    child entry. A node reached along k edge paths becomes k links: that is how the two
+    parallel edges of a mirrored pair produce a left and a right copy of a limb.
+Mirroring
+    An entry's mirror flag is its parent's XOR its edge's. A mirrored link's joint rotation has
+    its quaternion x and y negated and its hinge axis z negated (a reflection z → −z).
+
+Partial designs build too (the GNN sees robots of partial designs, §6.7): a nonterminal node
+becomes a link with shape ``"none"`` and zero length and radius (density and friction keep the
+original's struct defaults), and a nonterminal edge a joint of type ``"none"`` with the
+original's default joint fields.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import networkx as nx
+
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.design import ordered_edges
+from rgdsl.derive.rule import EdgeLabel, NodeLabel
+from rgdsl.diag import DeriveError
+from rgdsl.robot.mass import normalize_mass as _normalize
+from rgdsl.robot.model import Link, Robot
+
+__all__ = ["MAX_LINKS", "build_robot", "find_root"]
+
+#: Unfolding more links than this means the graph has a cycle or an absurd fan-out.
+MAX_LINKS = 100_000
+
+_DEFAULT_LINK = LinkAttrs()
+_DEFAULT_JOINT = JointAttrs()
+
+
+def find_root(G: nx.MultiDiGraph) -> int:
+    """The kinematic root, chosen exactly as the original does (see the module doc)."""
+    if len(G) == 0:
+        raise DeriveError("the design graph has no nodes, so it has no robot")
+    for v in range(len(G)):
+        link = G._node[v]["label"].link
+        if link is not None and link.base:
+            return v
+    first_in: dict[int, int] = {}
+    edges = ordered_edges(G)
+    for u, v, _, _ in edges:
+        first_in.setdefault(v, u)
+    root = 0
+    for _ in range(len(edges)):
+        if root not in first_in:
+            break
+        root = first_in[root]
+    return root
+
+
+def _joint(label: EdgeLabel | None, mirror: bool) -> dict:
+    if label is None:
+        return {
+            "joint_type": "free",
+            "joint_offset": 0.0,
+            "joint_rotation": (1.0, 0.0, 0.0, 0.0),
+            "joint_axis": (0.0, 0.0, 0.0),
+            "joint_kp": 0.0,
+            "joint_kd": 0.0,
+            "joint_torque": 0.0,
+            "joint_control": "position",
+            "joint_limits": None,
+            "joint_color": _DEFAULT_JOINT.color,
+        }
+    j = label.joint if label.joint is not None else _DEFAULT_JOINT
+    w, x, y, z = j.quaternion
+    ax, ay, az = j.axis
+    if mirror:
+        x, y, az = -x + 0.0, -y + 0.0, -az + 0.0  # + 0.0: no negative zeros in output
+    return {
+        "joint_type": j.type if label.joint is not None else "none",
+        "joint_offset": j.offset,
+        "joint_rotation": (w, x, y, z),
+        "joint_axis": (ax, ay, az),
+        "joint_kp": j.kp,
+        "joint_kd": j.kd,
+        "joint_torque": j.torque,
+        "joint_control": j.control,
+        "joint_limits": j.limits,
+        "joint_color": j.color,
+    }
+
+
+def _link_fields(label: NodeLabel) -> dict:
+    if label.link is None:
+        a = _DEFAULT_LINK
+        return {
+            "symbol": label.symbol,
+            "shape": "none",
+            "length": 0.0,
+            "radius": 0.0,
+            "density": a.density,
+            "friction": a.friction,
+            "color": a.color,
+            "label": label.symbol,
+        }
+    a = label.link
+    return {
+        "symbol": label.symbol,
+        "shape": a.shape,
+        "length": a.length,
+        "radius": a.radius,
+        "density": a.density,
+        "friction": a.friction,
+        "color": a.color,
+        "label": "",
+    }
+
+
+def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
+    """The robot (kinematic tree in BFS order) that design graph ``G`` unfolds into.
+
+    Parameters
+    ----------
+    G
+        A design graph, complete or partial.
+    normalize_mass
+        Apply the original's body-mass normalisation (§2.2), as it does for simulation, collision
+        checks and GNN features alike.
+
+    Raises
+    ------
+    DeriveError
+        The graph is empty, or unfolds into more than :data:`MAX_LINKS` links (a cycle).
+    """
+    root = find_root(G)
+    out_edges: dict[int, list[tuple[int, int, EdgeLabel]]] = {}
+    for u, v, k, label in ordered_edges(G):
+        out_edges.setdefault(u, []).append((v, k, label))
+    links: list[Link] = []
+    queue: deque[tuple[int, int, int | None, EdgeLabel | None, bool]] = deque()
+    queue.append((root, -1, None, None, False))
+    while queue:
+        node, parent, key, edge, mirror = queue.popleft()
+        index = len(links)
+        if index >= MAX_LINKS:
+            raise DeriveError(
+                f"the design graph unfolds into more than {MAX_LINKS} links; it has a cycle "
+                f"reachable from its root (node {root}), which no robot can have"
+            )
+        links.append(
+            Link(
+                index=index,
+                parent=parent,
+                node=node,
+                edge=key,
+                mirrored=mirror,
+                **_link_fields(G._node[node]["label"]),
+                **_joint(edge, mirror),
+            )
+        )
+        for child, k, label in out_edges.get(node, ()):
+            queue.append((child, index, k, label, mirror != label.mirror))
+    result = tuple(links)
+    if normalize_mass:
+        result = _normalize(result)
+    return Robot(result)
