@@ -10,8 +10,8 @@ from rgdsl.control.config import FIR_TAPS, MPPIConfig, apply_overrides
 from rgdsl.control.mppi import MPPI, MPPIController, run_episode
 from rgdsl.control.profiles import PROFILES, get_profile
 from rgdsl.control.protocol import (
-    ControlResult,
     Controller,
+    ControlResult,
     available_controllers,
     get_controller,
 )

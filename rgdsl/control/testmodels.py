@@ -23,7 +23,9 @@ __all__ = ["initial_state", "legged_robot_xml", "load_legged_robot"]
 ROOT_QUAT = "0 0 0.70710678118654757 0.70710678118654757"
 
 
-def _leg(name: str, x: float, z: float, nlink: int, kp: float) -> tuple[str, str]:
+def _leg(
+    name: str, x: float, z: float, nlink: int, kp: float, force: float | None
+) -> tuple[str, str]:
     """One leg hanging along the root's local −y, its hinges about local z."""
     bodies, actuators = "", ""
     close = ""
@@ -36,21 +38,27 @@ def _leg(name: str, x: float, z: float, nlink: int, kp: float) -> tuple[str, str
             f'<geom type="capsule" fromto="0 0 0 0 -0.1 0" size="0.03" mass="0.1"/>'
         )
         close += "</body>"
-        actuators += (
-            f'<position joint="{joint}" kp="{kp}" kv="0.05" forcelimited="true" forcerange="-1 1"/>'
+        limit = (
+            f'forcelimited="true" forcerange="{-force} {force}"'
+            if force is not None
+            else 'forcelimited="false"'
         )
+        actuators += f'<position joint="{joint}" kp="{kp}" kv="0.05" {limit}/>'
     return bodies + close, actuators
 
 
-def legged_robot_xml(nlegs: int = 4, links_per_leg: int = 2, *, kp: float = 2.0) -> str:
+def legged_robot_xml(
+    nlegs: int = 4, links_per_leg: int = 2, *, kp: float = 2.0, force: float | None = 1.0
+) -> str:
     """MJCF of a capsule body with ``nlegs`` legs of ``links_per_leg`` hinged links.
 
-    ``nlegs`` is 2 (one pair) or 4 (two pairs); ``nu = nlegs · links_per_leg``.
+    ``nlegs`` is 2 (one pair) or 4 (two pairs); ``nu = nlegs · links_per_leg``. ``force``
+    is the actuators' force limit (None: unlimited, to provoke divergence in tests).
     """
     spots = [(0.06, 0.05), (0.06, -0.05), (-0.06, 0.05), (-0.06, -0.05)][:nlegs]
     bodies, actuators = "", ""
     for n, (x, z) in enumerate(spots):
-        b, a = _leg(f"leg{n}_", x, z, links_per_leg, kp)
+        b, a = _leg(f"leg{n}_", x, z, links_per_leg, kp, force)
         bodies += b
         actuators += a
     height = 0.1 * links_per_leg + 0.03 + 0.002
@@ -71,11 +79,14 @@ def legged_robot_xml(nlegs: int = 4, links_per_leg: int = 2, *, kp: float = 2.0)
 """
 
 
-def load_legged_robot(nlegs: int = 4, links_per_leg: int = 2, *, kp: float = 2.0):
+def load_legged_robot(
+    nlegs: int = 4, links_per_leg: int = 2, *, kp: float = 2.0, force: float | None = 1.0
+) -> mujoco.MjModel:
     """Compiled :func:`legged_robot_xml` model."""
     import mujoco
 
-    return mujoco.MjModel.from_xml_string(legged_robot_xml(nlegs, links_per_leg, kp=kp))
+    xml = legged_robot_xml(nlegs, links_per_leg, kp=kp, force=force)
+    return mujoco.MjModel.from_xml_string(xml)
 
 
 def initial_state(model: mujoco.MjModel, qpos: np.ndarray | None = None) -> np.ndarray:

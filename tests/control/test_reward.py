@@ -1,0 +1,68 @@
+"""The reward follows the frame convention: upright and still scores 4."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from rgdsl.control import MPPIConfig, StateLayout, step_rewards
+from rgdsl.diag import EvaluationError
+
+CONFIG = MPPIConfig()
+
+
+def _state(model, qpos=None, qvel=None):
+    data = mujoco.MjData(model)
+    if qpos is not None:
+        data.qpos[:] = qpos
+    if qvel is not None:
+        data.qvel[:] = qvel
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    out = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, out, spec)
+    return out
+
+
+def test_upright_still_robot_scores_four(quadruped):
+    layout = StateLayout.from_model(quadruped)
+    assert step_rewards(_state(quadruped), layout, CONFIG) == pytest.approx(4.0)
+
+
+def test_forward_speed_adds_twice_the_velocity(quadruped):
+    qvel = np.zeros(quadruped.nv)
+    qvel[0] = 1.0
+    layout = StateLayout.from_model(quadruped)
+    assert step_rewards(_state(quadruped, qvel=qvel), layout, CONFIG) == pytest.approx(6.0)
+
+
+def test_reward_matches_the_rotation_matrix_of_any_pose(quadruped):
+    rng = np.random.default_rng(0)
+    data = mujoco.MjData(quadruped)
+    layout = StateLayout.from_model(quadruped)
+    for _ in range(5):
+        qpos = quadruped.qpos0.copy()
+        quat = rng.normal(size=4)
+        qpos[3:7] = quat / np.linalg.norm(quat)
+        qvel = rng.normal(size=quadruped.nv)
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        mujoco.mj_kinematics(quadruped, data)
+        rot = data.xmat[1].reshape(3, 3)
+        expected = -2 * rot[0, 0] + 2 * rot[2, 1] + 2 * qvel[0]
+        got = step_rewards(_state(quadruped, qpos, qvel), layout, CONFIG)
+        assert got == pytest.approx(expected)
+
+
+def test_rewards_are_computed_for_a_whole_batch_of_states(quadruped):
+    layout = StateLayout.from_model(quadruped)
+    states = np.tile(_state(quadruped), (3, 5, 1))
+    np.testing.assert_allclose(step_rewards(states, layout, CONFIG), np.full((3, 5), 4.0))
+
+
+def test_a_model_without_a_free_joint_has_no_reward():
+    model = mujoco.MjModel.from_xml_string(
+        "<mujoco><worldbody><body><joint type='hinge'/><geom size='0.1'/></body>"
+        "</worldbody></mujoco>"
+    )
+    with pytest.raises(EvaluationError, match="0 free joints"):
+        StateLayout.from_model(model)
