@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from importlib.metadata import entry_points
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from rgdsl import plugins
 from rgdsl.diag import PluginError
 
 if TYPE_CHECKING:
@@ -108,7 +108,7 @@ class Controller(Protocol):
 
 def available_controllers() -> dict[str, str]:
     """Installed controller names → their ``module:attribute`` (imports nothing)."""
-    return {ep.name: ep.value for ep in entry_points(group=ENTRY_POINT_GROUP)}
+    return {name: ep.value for name, ep in plugins.available(ENTRY_POINT_GROUP).items()}
 
 
 def get_controller(name: str) -> Controller:
@@ -119,16 +119,11 @@ def get_controller(name: str) -> Controller:
     PluginError
         When no such controller is installed, or it does not load or fit the protocol.
     """
-    eps = {ep.name: ep for ep in entry_points(group=ENTRY_POINT_GROUP)}
-    if name not in eps:
-        names = ", ".join(sorted(eps)) or "(none)"
-        raise PluginError(f"{name!r} is not an installed controller. Available: {names}.")
+    cls = plugins.load(ENTRY_POINT_GROUP, name)
     try:
-        obj = eps[name].load()()
+        obj = cls()
     except Exception as err:
-        raise PluginError(f"controller {name!r} ({eps[name].value}) failed to load: {err}") from err
+        raise PluginError(f"controller {name!r} could not be created: {err}") from err
     if not isinstance(obj, Controller):
-        raise PluginError(
-            f"controller {name!r} ({eps[name].value}) lacks name, Config or optimise()."
-        )
+        raise PluginError(f"controller {name!r} lacks name, Config or optimise().")
     return obj

@@ -8,8 +8,8 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from rgdsl.control import MPPIConfig, get_profile  # noqa: E402
-from rgdsl.control.testmodels import initial_state, load_legged_robot  # noqa: E402
+from rgdsl.control import MPPIConfig, get_profile
+from rgdsl.control.testmodels import initial_state, load_legged_robot
 
 
 @pytest.fixture(scope="session")

@@ -161,5 +161,5 @@ def test_mppi_is_found_by_name_and_seed_overrides_config(biped, tiny, start):
 
 
 def test_unknown_controller_lists_the_installed_ones():
-    with pytest.raises(PluginError, match="Available: .*mppi"):
+    with pytest.raises(PluginError, match=r"Available: .*mppi"):
         get_controller("ilqr")
