@@ -27,14 +27,19 @@ from rgdsl.lang.unparse import grammar_to_rg
     help="Write the .rg source here instead of stdout.",
 )
 @click.option("--name", default=None, help="Grammar name (default: the DOT file's stem).")
-def import_dot_cmd(dot_file: Path, output: Path | None, name: str | None) -> None:
+@click.option(
+    "--start", default=None, help="Start symbol (default: robot, as in the original's search)."
+)
+def import_dot_cmd(
+    dot_file: Path, output: Path | None, name: str | None, start: str | None
+) -> None:
     """Import DOT_FILE (the original RoboGrammar format) and print it as .rg source."""
     try:
         text = dot_file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
         click.echo(f"{dot_file}: error: cannot read the file: {err}", err=True)
         sys.exit(1)
-    grammar, diagnostics = dot_import.import_dot(text, path=str(dot_file), name=name)
+    grammar, diagnostics = dot_import.import_dot(text, path=str(dot_file), name=name, start=start)
     for diagnostic in diagnostics:
         click.echo(str(diagnostic), err=True)
     if grammar is None:

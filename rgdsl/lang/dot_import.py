@@ -277,8 +277,26 @@ class _Parser:
     def fail(self, expected: str, help: str | None = None) -> _Sync:
         t = self.tok
         found = "end of file" if t.kind == "eof" else repr(t.text)
-        if t.kind == "eof" and self.graph is not None:
-            help = help or f"digraph {self.graph.name!r} is not closed with '}}'"
+        g = self.graph
+        if g is not None and (
+            t.kind == "eof" or (t.kind == "kw" and t.text in ("digraph", "strict"))
+        ):
+            # a truncated block: point at the block itself, not where the damage shows
+            where = (
+                "the end of the file" if t.kind == "eof" else f"the next digraph at {self.span(t)}"
+            )
+            self.diags.append(
+                _diag(
+                    "RG150",
+                    f"digraph {g.name!r} is not closed: {where} comes before its '}}' "
+                    f"(expected {expected})",
+                    g.span,
+                    help
+                    or "close every '{' of the block; the original would silently drop "
+                    "this rule and every rule after it",
+                )
+            )
+            return _Sync()
         self.diags.append(_diag("RG150", f"expected {expected}, found {found}", self.span(t), help))
         return _Sync()
 
@@ -846,18 +864,31 @@ class _Builder:
 # --------------------------------------------------------------------------------------------
 
 
+def _start_symbol(rules: list[Rule]) -> str | None:
+    required = [n.symbol for r in rules for n in r.lhs_nodes if n.symbol]
+    if "robot" in required:
+        return "robot"
+    for r in rules:
+        if len(r.lhs_nodes) == 1 and not r.lhs_edges and r.lhs_nodes[0].symbol:
+            return r.lhs_nodes[0].symbol
+    return required[0] if required else None
+
+
 def _default_name(path: str) -> str:
     stem = Path(path).stem
     return stem if stem and not path.startswith("<") else "imported"
 
 
 def import_dot(
-    text: str, *, path: str = "<string>", name: str | None = None
+    text: str, *, path: str = "<string>", name: str | None = None, start: str | None = None
 ) -> tuple[Grammar | None, list[Diagnostic]]:
     """Import DOT source, collecting every diagnostic; the grammar is ``None`` on any error.
 
-    This is the checking mode (the CLI uses it to print warnings too); :func:`dot_to_grammar`
-    and :func:`load_dot` raise instead.
+    ``start`` defaults to ``robot`` when a rule requires it (the original always starts from
+    one node labelled ``robot``), else to the label required by the first rule whose pattern is
+    a single labelled node, else to the first label any pattern requires. This is the checking
+    mode (the CLI uses it to print warnings too); :func:`dot_to_grammar` and :func:`load_dot`
+    raise instead.
     """
     diags: list[Diagnostic] = []
     toks = _lex(text, path, diags)
@@ -894,17 +925,23 @@ def import_dot(
     if any(d.is_error for d in diags):
         return None, diags
 
-    first = rules[0]
-    if len(first.lhs_nodes) == 1 and not first.lhs_edges and first.lhs_nodes[0].symbol:
-        start = first.lhs_nodes[0].symbol
-    else:
+    if start is None:
+        start = _start_symbol(rules)
+    if start is None:
         builder.error(
             "RG164",
-            f"cannot tell the start symbol: the first rule {first.name!r} "
-            "does not rewrite a single labelled node (the original starts from one "
-            "node labelled 'robot')",
-            first.span,
-            "put the rule that rewrites the start node first",
+            "cannot tell the start symbol: no rule's pattern requires a node label (the "
+            "original starts from one node labelled 'robot')",
+            rules[0].span,
+            "pass the start symbol explicitly (--start / start=...)",
+        )
+        return None, diags
+    if start not in builder.node_symbols:
+        builder.error(
+            "RG164",
+            f"start symbol {start!r} is not a node label of this grammar",
+            None,
+            f"choose one of: {', '.join(builder.node_symbols)}",
         )
         return None, diags
 
@@ -926,7 +963,9 @@ def import_dot(
     return grammar, diags
 
 
-def dot_to_grammar(text: str, *, path: str = "<string>", name: str | None = None) -> Grammar:
+def dot_to_grammar(
+    text: str, *, path: str = "<string>", name: str | None = None, start: str | None = None
+) -> Grammar:
     """Import DOT source text; raises :class:`GrammarError` listing every error found.
 
     Examples
@@ -936,7 +975,7 @@ def dot_to_grammar(text: str, *, path: str = "<string>", name: str | None = None
     >>> g.start, g.rules[0].rhs_nodes[0].label.link.length
     ('seed', 0.2)
     """
-    grammar, diags = import_dot(text, path=path, name=name)
+    grammar, diags = import_dot(text, path=path, name=name, start=start)
     if grammar is None:
         errors = [d for d in diags if d.is_error]
         summary = "; ".join(str(d) for d in errors[:3])
@@ -945,11 +984,11 @@ def dot_to_grammar(text: str, *, path: str = "<string>", name: str | None = None
     return grammar
 
 
-def load_dot(path: str | Path, *, name: str | None = None) -> Grammar:
+def load_dot(path: str | Path, *, name: str | None = None, start: str | None = None) -> Grammar:
     """Import an original RoboGrammar ``.dot`` grammar file (name defaults to the file stem)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as err:
         raise GrammarError(f"{p}: cannot read DOT grammar: {err.strerror or err}") from err
-    return dot_to_grammar(text, path=str(p), name=name)
+    return dot_to_grammar(text, path=str(p), name=name, start=start)
