@@ -1,0 +1,257 @@
+"""Design files: a derivation and the design graph it yields, as versioned JSON.
+
+The format is documented in ``docs/design-file.md``. A design file is self-describing (the
+graph section carries every attribute, so a reader needs no grammar to look at it) and
+replayable (the derivation section, together with the grammar's name and content hash,
+re-derives it exactly). Loading against a grammar replays the derivation and checks that it
+yields the recorded design, so a hand-edited or stale file is caught.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.derivation import Derivation, Step, replay
+from rgdsl.derive.design import from_records, is_complete, ordered_edges
+from rgdsl.derive.grammar import Grammar
+from rgdsl.derive.hashing import canonical_hash
+from rgdsl.derive.rule import EdgeLabel, NodeLabel
+from rgdsl.diag import DeriveError, DesignFileError
+
+__all__ = [
+    "FORMAT",
+    "VERSION",
+    "Design",
+    "design_to_dict",
+    "graph_from_dict",
+    "graph_to_dict",
+    "load_design",
+    "save_design",
+]
+
+FORMAT = "rgdsl-design"
+VERSION = 1
+
+
+@dataclass(frozen=True)
+class Design:
+    """A loaded design file."""
+
+    path: str
+    derivation: Derivation
+    graph: nx.MultiDiGraph
+    complete: bool
+    design_hash: str
+
+
+def _plain(x: Any) -> Any:
+    if isinstance(x, tuple):
+        return [_plain(v) for v in x]
+    return x
+
+
+def graph_to_dict(G: nx.MultiDiGraph) -> dict:
+    """The ``"graph"`` section: nodes in node order, edges in edge order, all attributes."""
+    nodes = []
+    for v in range(len(G)):
+        data = G.nodes[v]
+        label: NodeLabel = data["label"]
+        entry: dict[str, Any] = {"id": v, "name": data.get("name", ""), "symbol": label.symbol}
+        if label.type_name is not None:
+            entry["type"] = label.type_name
+        entry["link"] = None if label.link is None else _plain(asdict(label.link))
+        for key in ("rule", "step"):
+            if key in data:
+                entry[key] = data[key]
+        nodes.append(entry)
+    edges = []
+    for u, v, k, label in ordered_edges(G):
+        entry = {"key": k, "source": u, "target": v, "symbol": label.symbol}
+        if label.type_name is not None:
+            entry["type"] = label.type_name
+        entry["mirror"] = label.mirror
+        entry["joint"] = None if label.joint is None else _plain(asdict(label.joint))
+        edges.append(entry)
+    return {"nodes": nodes, "edges": edges}
+
+
+def _tuples(values: dict, names: tuple[str, ...]) -> dict:
+    return {k: (tuple(v) if k in names and v is not None else v) for k, v in values.items()}
+
+
+def graph_from_dict(data: dict) -> nx.MultiDiGraph:
+    """Inverse of :func:`graph_to_dict`; raises ``KeyError``/``TypeError`` on a bad section."""
+    nodes = []
+    for n in data["nodes"]:
+        link = None if n["link"] is None else LinkAttrs(**_tuples(n["link"], ("color",)))
+        prov = {k: n[k] for k in ("rule", "step") if k in n}
+        nodes.append((NodeLabel(n["symbol"], link, type_name=n.get("type")), n["name"], prov))
+    edges = []
+    vec = ("rotation_axis", "axis", "limits", "color")
+    for e in sorted(data["edges"], key=lambda e: e["key"]):
+        joint = None if e["joint"] is None else JointAttrs(**_tuples(e["joint"], vec))
+        label = EdgeLabel(e["symbol"], joint, mirror=bool(e["mirror"]), type_name=e.get("type"))
+        edges.append((e["source"], e["target"], label))
+    return from_records(nodes, edges)
+
+
+def design_to_dict(grammar: Grammar, derivation: Derivation, G: nx.MultiDiGraph) -> dict:
+    """The whole file's content."""
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "grammar": {"name": derivation.grammar_name, "hash": derivation.grammar_hash},
+        "derivation": [{"rule": s.rule, "match": s.match} for s in derivation.steps],
+        "complete": is_complete(G),
+        "design_hash": canonical_hash(G),
+        "graph": graph_to_dict(G),
+    }
+
+
+def save_design(
+    path: str | Path,
+    grammar: Grammar,
+    derivation: Derivation,
+    graph: nx.MultiDiGraph | None = None,
+) -> dict:
+    """Write a design file (replaying the derivation when ``graph`` is not given)."""
+    G = replay(grammar, derivation) if graph is None else graph
+    content = design_to_dict(grammar, derivation, G)
+    Path(path).write_text(json.dumps(content, indent=1) + "\n")
+    return content
+
+
+def _fail(path: str, problem: str, fix: str) -> DesignFileError:
+    return DesignFileError(f"{path}: {problem}. {fix}")
+
+
+def _read(path: str) -> dict:
+    try:
+        text = Path(path).read_text()
+    except OSError as err:
+        raise _fail(path, f"cannot read the file ({err.strerror})", "Check the path.") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise _fail(
+            path,
+            f"not JSON (line {err.lineno}, column {err.colno}: {err.msg})",
+            "Design files are written by `rgc derive -o FILE`; re-create it",
+        ) from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise _fail(
+            path,
+            f'not an rgdsl design file (expected "format": {FORMAT!r})',
+            "Pass a file written by `rgc derive -o FILE`",
+        )
+    if data.get("version") != VERSION:
+        raise _fail(
+            path,
+            f"design file version {data.get('version')!r} is not supported (this rgdsl reads "
+            f"version {VERSION})",
+            "Re-derive it with this rgdsl, or use the rgdsl version that wrote it",
+        )
+    return data
+
+
+def _derivation(path: str, data: dict) -> Derivation:
+    try:
+        g = data["grammar"]
+        steps = tuple(Step(str(s["rule"]), int(s["match"])) for s in data["derivation"])
+        return Derivation(str(g["name"]), str(g["hash"]), steps)
+    except (KeyError, TypeError, ValueError) as err:
+        raise _fail(
+            path,
+            f"malformed grammar or derivation section ({err!r})",
+            "Re-create the file with `rgc derive -o FILE`",
+        ) from None
+
+
+def load_design(
+    path: str | Path,
+    grammar: Grammar | None = None,
+    *,
+    require_complete: bool = False,
+    force: bool = False,
+) -> Design:
+    """Read a design file.
+
+    Parameters
+    ----------
+    path
+        The file.
+    grammar
+        When given, the file must belong to it (same name and content hash, unless ``force``)
+        and its derivation is replayed; the replayed design must be the recorded one.
+        Without it the graph section is read as stored.
+    require_complete
+        Refuse a partial design (one with nonterminals left).
+    force
+        Accept a grammar whose content hash differs (the derivation must still replay).
+
+    Raises
+    ------
+    DesignFileError
+        Unreadable, not JSON, wrong format or version, another grammar, replay failure, or a
+        partial design where a complete one is required. The message names the file and fix.
+    """
+    p = str(path)
+    data = _read(p)
+    derivation = _derivation(p, data)
+    if grammar is not None:
+        if derivation.grammar_name != grammar.name:
+            raise _fail(
+                p,
+                f"it was derived with grammar {derivation.grammar_name!r}, not {grammar.name!r}",
+                f"Use grammar {derivation.grammar_name!r}",
+            )
+        if derivation.grammar_hash != grammar.content_hash and not force:
+            raise _fail(
+                p,
+                f"grammar {grammar.name!r} changed since the design was derived (content hash "
+                f"{grammar.content_hash[:12]} != recorded {derivation.grammar_hash[:12]})",
+                "Re-derive the design, or pass --force to replay its derivation anyway",
+            )
+        try:
+            G = replay(grammar, derivation, force=True)
+        except DeriveError as err:
+            raise _fail(
+                p,
+                f"its derivation does not replay ({err})",
+                "Re-derive the design with this grammar",
+            ) from None
+        if not force and canonical_hash(G) != data.get("design_hash"):
+            raise _fail(
+                p,
+                "its derivation yields a different design than the recorded one",
+                "The file was edited; re-derive it",
+            )
+    else:
+        try:
+            G = graph_from_dict(data["graph"])
+        except (KeyError, TypeError, ValueError) as err:
+            raise _fail(
+                p,
+                f"malformed graph section ({err!r})",
+                "Re-create the file with `rgc derive -o FILE`",
+            ) from None
+        if canonical_hash(G) != data.get("design_hash"):
+            raise _fail(
+                p,
+                "its graph section does not match its recorded design_hash",
+                "The file was edited; re-derive it with `rgc derive -o FILE`",
+            )
+    complete = is_complete(G)
+    if require_complete and not complete:
+        raise _fail(
+            p,
+            "the design is partial (it still has nonterminals), but a complete design is needed",
+            "Derive it further until `rgc derive` reports it complete",
+        )
+    return Design(p, derivation, G, complete, canonical_hash(G))
