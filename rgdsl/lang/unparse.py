@@ -59,8 +59,8 @@ def format_number(value: float) -> str:
 def format_angle(radians: float) -> str:
     """An angle with its unit: whole-looking degrees when exact, else radians.
 
-    Degrees are accepted only if they convert back to the same float both ways a compiler
-    might convert them (``math.radians`` and ``deg * pi / 180``).
+    Degrees are used only if they convert back (with :func:`math.radians`, as both the ``.rg``
+    compiler and the DOT importer convert them) to the very same float.
 
     Examples
     --------
@@ -68,7 +68,7 @@ def format_angle(radians: float) -> str:
     ('90 deg', '-60 deg', '0.1 rad')
     """
     deg = float(f"{math.degrees(radians):.12g}")
-    if math.radians(deg) == radians and deg * math.pi / 180.0 == radians:
+    if math.radians(deg) == radians:
         return f"{format_number(deg)} deg"
     return f"{format_number(radians)} rad"
 
