@@ -16,6 +16,7 @@ from rgdsl.control.protocol import (
     get_controller,
 )
 from rgdsl.control.reward import StateLayout, step_rewards
+from rgdsl.control.rollout import SampleRollouts, initial_state
 
 __all__ = [
     "FIR_TAPS",
@@ -25,11 +26,13 @@ __all__ = [
     "Controller",
     "MPPIConfig",
     "MPPIController",
+    "SampleRollouts",
     "StateLayout",
     "apply_overrides",
     "available_controllers",
     "get_controller",
     "get_profile",
+    "initial_state",
     "run_episode",
     "step_rewards",
 ]

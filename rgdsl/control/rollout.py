@@ -32,6 +32,7 @@ __all__ = [
     "SampleRollouts",
     "discounted_returns",
     "diverged_rows",
+    "initial_state",
     "score_states",
 ]
 
@@ -184,3 +185,19 @@ def score_states(
     bad = diverged | ~np.isfinite(returns)
     returns[bad] = -np.inf
     return RolloutReturns(returns=returns, diverged=bad)
+
+
+def initial_state(model: mujoco.MjModel, qpos: np.ndarray | None = None) -> np.ndarray:
+    """FULLPHYSICS state of ``model`` at ``qpos`` (default ``qpos0``), at rest, time 0.
+
+    For an rgdsl robot, ``qpos0`` is the start pose the MJCF stage placed it in.
+    """
+    import mujoco
+
+    data = mujoco.MjData(model)
+    if qpos is not None:
+        data.qpos[:] = qpos
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    out = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, out, spec)
+    return out

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-import numpy as np
+from rgdsl.control.rollout import initial_state
 
 if TYPE_CHECKING:
     import mujoco
@@ -87,16 +87,3 @@ def load_legged_robot(
 
     xml = legged_robot_xml(nlegs, links_per_leg, kp=kp, force=force)
     return mujoco.MjModel.from_xml_string(xml)
-
-
-def initial_state(model: mujoco.MjModel, qpos: np.ndarray | None = None) -> np.ndarray:
-    """FULLPHYSICS state at ``qpos`` (default ``qpos0``), at rest, time 0."""
-    import mujoco
-
-    data = mujoco.MjData(model)
-    if qpos is not None:
-        data.qpos[:] = qpos
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    out = np.empty(mujoco.mj_stateSize(model, spec))
-    mujoco.mj_getState(model, data, out, spec)
-    return out

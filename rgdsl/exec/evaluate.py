@@ -1,0 +1,283 @@
+"""Evaluate one design: robot → MJCF → controller → :class:`EvalResult`.
+
+This is the only place that wires the stages together for a single design: it builds the
+robot of a design graph, rejects designs that collide with themselves at the start pose
+(invalid, never simulated, as the original's ``presimulate``), compiles the model on the
+terrain, and runs the controller from the model's start state. The result records every
+constant used so it can be reproduced, and serialises to JSON (``rgc eval -o``) in a form
+``rgc render --controls`` replays: ``controls`` (T × nu) and ``control_interval``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rgdsl.control.config import MPPIConfig, apply_overrides
+from rgdsl.control.profiles import get_profile
+from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
+from rgdsl.diag import DesignFileError, EvaluationError
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+    from rgdsl.robot.model import Robot
+
+__all__ = ["RESULT_FORMAT", "EvalResult", "evaluate", "load_result"]
+
+#: identifies an rgdsl evaluation-result JSON file (bump the version on incompatible change)
+RESULT_FORMAT = "rgdsl-eval-result"
+RESULT_VERSION = 1
+
+
+@dataclass
+class EvalResult:
+    """The outcome of evaluating one design.
+
+    Attributes
+    ----------
+    reward : float or None
+        Mean per-step reward of the main episode; None when invalid.
+    valid : bool
+    reason : str
+        Why the result is invalid (self-collision, divergence, above the bound); else "".
+    terrain, profile, controller : str
+        What it was evaluated with.
+    seed : int
+    config : dict
+        Every controller constant (``MPPIConfig.to_dict()``), thread count included.
+    sim_steps : int
+    wall_time : float
+        Seconds for the whole evaluation (model build included).
+    controls : ndarray, shape (T, nu)
+        The applied inputs, one row per control step.
+    control_interval : int
+        Sim steps each row of ``controls`` is held for.
+    timestep : float
+    timings : dict of str to float
+        Seconds per phase (``build``, and the controller's own phases).
+    design : str or None
+        A label for the design (e.g. the file it came from).
+    """
+
+    reward: float | None
+    valid: bool
+    reason: str = ""
+    terrain: str = ""
+    profile: str = ""
+    controller: str = "mppi"
+    seed: int = 0
+    config: dict[str, Any] = field(default_factory=dict)
+    sim_steps: int = 0
+    wall_time: float = 0.0
+    controls: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    control_interval: int = 16
+    timestep: float = 1.0 / 240.0
+    timings: dict[str, float] = field(default_factory=dict)
+    design: str | None = None
+
+    @property
+    def steps_per_second(self) -> float:
+        """Sim steps per wall-clock second of the whole evaluation."""
+        return self.sim_steps / self.wall_time if self.wall_time > 0 else 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping (``controls`` as nested lists)."""
+        out = {"format": RESULT_FORMAT, "version": RESULT_VERSION}
+        for f in dataclasses.fields(self):
+            out[f.name] = getattr(self, f.name)
+        out["controls"] = np.asarray(self.controls, float).tolist()
+        out["steps_per_second"] = self.steps_per_second
+        return out
+
+    def to_json(self, *, indent: int | None = 2) -> str:
+        """The result as JSON text (see :meth:`from_json`)."""
+        return json.dumps(self.to_dict(), indent=indent)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, source: str = "<dict>") -> EvalResult:
+        """Inverse of :meth:`to_dict`; a foreign or newer file is a DesignFileError."""
+        if data.get("format") != RESULT_FORMAT:
+            raise DesignFileError(
+                f"{source}: not an rgdsl evaluation result (format {data.get('format')!r}, "
+                f"expected {RESULT_FORMAT!r}); write one with `rgc eval -o FILE`."
+            )
+        if data.get("version") != RESULT_VERSION:
+            raise DesignFileError(
+                f"{source}: evaluation result version {data.get('version')!r} is not supported "
+                f"(this rgdsl reads version {RESULT_VERSION})."
+            )
+        names = {f.name for f in dataclasses.fields(cls)}
+        kwargs = {k: v for k, v in data.items() if k in names}
+        controls = np.asarray(kwargs.get("controls", []), float)
+        kwargs["controls"] = controls.reshape(len(controls), -1) if controls.size else controls
+        return cls(**kwargs)
+
+    @classmethod
+    def from_json(cls, text: str, *, source: str = "<string>") -> EvalResult:
+        """Parse :meth:`to_json` output."""
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise DesignFileError(f"{source}: not valid JSON: {err}") from None
+        if not isinstance(data, dict):
+            raise DesignFileError(f"{source}: expected a JSON object")
+        return cls.from_dict(data, source=source)
+
+
+def load_result(path: str | Path) -> EvalResult:
+    """Read an evaluation result written by ``rgc eval -o``."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise DesignFileError(f"{path}: cannot read the result file: {err.strerror}") from None
+    return EvalResult.from_json(text, source=str(path))
+
+
+def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
+    from rgdsl.robot import build_robot
+    from rgdsl.robot.model import Robot
+
+    if isinstance(design, Robot):
+        return design
+    return build_robot(design)
+
+
+def _terrain_of(terrain: Any) -> tuple[Any, str]:
+    """A terrain object and its name, from a name, a path or a terrain object."""
+    if not isinstance(terrain, str | Path):
+        return terrain, str(getattr(terrain, "name", terrain))
+    import rgdsl.terrain as terrains
+
+    loader = getattr(terrains, "load_terrain", None)
+    if loader is None:
+        raise EvaluationError(
+            "rgdsl.terrain.load_terrain is not available in this installation, so terrain "
+            f"{str(terrain)!r} cannot be loaded; pass a terrain object instead."
+        )
+    loaded = loader(terrain)
+    return loaded, str(getattr(loaded, "name", terrain))
+
+
+def _horizon_hint(terrain: Any) -> int | None:
+    for attr in ("horizon", "horizon_hint", "mpc_horizon"):
+        value = getattr(terrain, attr, None)
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    return None
+
+
+def resolve_config(
+    profile: str,
+    overrides: Mapping[str, Any],
+    *,
+    terrain: Any = None,
+    seed: int = 0,
+    nthread: int | None = None,
+) -> MPPIConfig:
+    """Profile, then the terrain's horizon hint, then overrides, seed and thread count."""
+    config = get_profile(profile, horizon_hint=_horizon_hint(terrain))
+    config = apply_overrides(config, overrides)
+    changes: dict[str, Any] = {"seed": int(seed)}
+    if nthread is not None:
+        changes["nthread"] = int(nthread)
+    return apply_overrides(config, changes)
+
+
+def evaluate(
+    design: nx.MultiDiGraph | Robot,
+    *,
+    terrain: Any = "flat",
+    profile: str = "paper",
+    overrides: Mapping[str, Any] | None = None,
+    seed: int = 0,
+    nthread: int | None = None,
+    progress: ProgressFn | None = None,
+    controller: str = "mppi",
+    label: str | None = None,
+) -> EvalResult:
+    """Evaluate one complete design with the original's MPC procedure.
+
+    Parameters
+    ----------
+    design : networkx.MultiDiGraph or Robot
+        A derived design graph (built into a robot here) or a robot.
+    terrain : str, Path or terrain object
+        A shipped terrain name (``"flat"``), a terrain file, or a loaded terrain. Its horizon
+        hint (32 on the wall) replaces the paper horizon.
+    profile : str
+        ``"paper"``, ``"quick"`` or ``"tiny"`` (see :mod:`rgdsl.control.profiles`).
+    overrides : mapping, optional
+        Config fields to change, typed or as text (``{"samples": "32"}``).
+    seed : int
+        Controller seed; with the same inputs the result is identical for any thread count.
+    nthread : int, optional
+        MuJoCo threads (default: every available CPU).
+    progress : callable, optional
+        ``progress(done, total)`` per control step.
+    controller : str
+        A name in the ``rgdsl.controllers`` entry-point group.
+    label : str, optional
+        Recorded as ``EvalResult.design``.
+
+    Returns
+    -------
+    EvalResult
+        Invalid (with a reason) when the design self-collides, the simulation diverges or
+        the reward exceeds the bound; those are results, not exceptions.
+
+    Raises
+    ------
+    RgError
+        When the evaluation cannot run at all (incomplete design, unknown terrain, profile or
+        controller, bad override).
+    """
+    from rgdsl.control.rollout import initial_state
+    from rgdsl.mjcf.compile import check_design, compile_model
+
+    start = time.perf_counter()
+    ctrl = get_controller(controller)
+    terrain_obj, terrain_name = _terrain_of(terrain)
+    config = resolve_config(
+        profile, overrides or {}, terrain=terrain_obj, seed=seed, nthread=nthread
+    )
+    config = dataclasses.replace(config, nthread=config.resolved_nthread())
+    common = {
+        "terrain": terrain_name,
+        "profile": profile,
+        "controller": controller,
+        "seed": int(seed),
+        "config": config.to_dict(),
+        "control_interval": config.interval,
+        "timestep": config.dt,
+        "design": label,
+    }
+    robot = _robot_of(design)
+    invalid = check_design(robot)
+    if invalid is not None:
+        wall = time.perf_counter() - start
+        return EvalResult(reward=None, valid=False, reason=invalid.reason, wall_time=wall, **common)
+    model = compile_model(robot, terrain_obj, validate=False)
+    build = time.perf_counter() - start
+    outcome: ControlResult = ctrl.optimise(
+        model, initial_state(model), config=config, seed=int(seed), progress=progress
+    )
+    wall = time.perf_counter() - start
+    return EvalResult(
+        reward=float(outcome.mean_reward) if outcome.valid else None,
+        valid=outcome.valid,
+        reason=outcome.reason,
+        sim_steps=outcome.sim_steps,
+        wall_time=wall,
+        controls=outcome.controls,
+        timings={"build": build, **outcome.timings},
+        **{**common, "control_interval": outcome.control_interval},
+    )
