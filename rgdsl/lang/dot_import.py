@@ -56,7 +56,9 @@ RG157   error     an edge belongs to both ``L`` and ``R``
 RG158   error     an edge ``id`` is used twice within ``L`` or within ``R``
 RG159   warning   unknown attribute key (the original ignores it; so does the import)
 RG160   error     an attribute value of the wrong form (bad number, wrong number of
-                  components, unknown ``shape``/``type``/``control_mode``, with a hint)
+                  components, unknown ``shape``/``type``/``control_mode``, with a hint),
+                  or outside what ``.rg`` accepts (negative length, zero radius or
+                  axis, colour component outside [0, 1], lower limit above upper)
 RG161   error     a node the rule creates or retypes would end up with an empty label
                   and no shape, which no ``.rg`` grammar can express
 RG162   warning   a kept node gets attributes without a ``require_label``: the
@@ -553,16 +555,52 @@ def _string(text: str) -> str:
     return text
 
 
+def _checked(
+    parse: Callable[[str], Any], ok: Callable[[Any], bool], requirement: str
+) -> Callable[[str], Any]:
+    """``parse``, then reject values rgdsl's ``.rg`` language cannot hold (the original takes any).
+
+    Keeping the importer's ranges equal to the ``.rg`` compiler's means every imported grammar
+    can be printed as ``.rg`` and compiled back.
+    """
+
+    def parse_checked(text: str) -> Any:
+        value = parse(text)
+        if not ok(value):
+            raise _BadValue(requirement)
+        return value
+
+    return parse_checked
+
+
+def _non_negative(what: str) -> Callable[[str], float]:
+    return _checked(_float, lambda v: v >= 0.0, f"{what} cannot be negative")
+
+
+_COLOR = _checked(
+    _floats(3, "r g b"), lambda c: all(0.0 <= x <= 1.0 for x in c), "color components lie in [0, 1]"
+)
+_AXIS = _checked(_floats(3, "x y z"), any, "the axis cannot be the zero vector")
+_AXIS_ANGLE = _checked(
+    _floats(4, "x y z degrees"),
+    lambda v: v[3] == 0.0 or any(v[:3]),
+    "the rotation axis cannot be the zero vector",
+)
+_LIMITS = _checked(
+    _floats(2, "low high, in degrees"), lambda v: v[0] <= v[1], "the lower limit exceeds the upper"
+)
+
+
 _NODE_ATTRS: dict[str, Callable[[str], Any]] = {
     "label": _string,
     "require_label": _string,
     "shape": _choice("capsule", "cylinder"),
-    "length": _float,
-    "radius": _float,
-    "density": _float,
-    "friction": _float,
+    "length": _non_negative("a length"),
+    "radius": _checked(_float, lambda v: v > 0.0, "a radius must be positive"),
+    "density": _non_negative("a density"),
+    "friction": _non_negative("friction"),
     "base": _bool,
-    "color": _floats(3, "r g b"),
+    "color": _COLOR,
 }
 _EDGE_ATTRS: dict[str, Callable[[str], Any]] = {
     "id": _string,
@@ -570,16 +608,16 @@ _EDGE_ATTRS: dict[str, Callable[[str], Any]] = {
     "require_label": _string,
     "type": _choice("none", "free", "hinge", "fixed"),
     "offset": _float,
-    "axis_angle": _floats(4, "x y z degrees"),
-    "joint_axis": _floats(3, "x y z"),
-    "kp": _float,
-    "kd": _float,
-    "torque": _float,
-    "limits": _floats(2, "low high, in degrees"),
+    "axis_angle": _AXIS_ANGLE,
+    "joint_axis": _AXIS,
+    "kp": _non_negative("kp"),
+    "kd": _non_negative("kd"),
+    "torque": _non_negative("a torque"),
+    "limits": _LIMITS,
     "control_mode": _choice("position", "velocity"),
     "scale": _float,
     "mirror": _bool,
-    "color": _floats(3, "r g b"),
+    "color": _COLOR,
 }
 
 

@@ -336,6 +336,15 @@ def test_malformed_number_is_an_error():
     assert [d.code for d in errors] == ["RG160"]
 
 
+def test_values_the_rg_language_rejects_are_errors():
+    _, errors = errors_of(
+        'digraph r { subgraph L { a [require_label="a"] } subgraph R { a [shape=capsule, '
+        'radius=0, color="255 0 0"] } }'
+    )
+    assert [d.code for d in errors] == ["RG160", "RG160"]
+    assert "positive" in errors[0].message
+
+
 def test_vector_with_wrong_arity_is_an_error():
     _, errors = errors_of(
         'digraph r { subgraph L { a -> b [require_label="e"] } '
