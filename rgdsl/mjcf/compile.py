@@ -1,0 +1,107 @@
+"""Compile emitted models and reject designs that cannot be simulated faithfully.
+
+:func:`compile_model` is the one entry point the evaluator needs: robot (+ terrain) → a
+validated ``MjModel`` at the start pose. A design whose links interpenetrate at the start pose
+is *invalid* (the original rejects it in ``presimulate``, §3): :func:`check_self_collision`
+lists the colliding link pairs, :func:`check_design` returns an :class:`InvalidDesign` (or
+``None``) without raising, and :func:`compile_model` raises it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from rgdsl.diag import MjcfCompileError
+from rgdsl.mjcf import names
+from rgdsl.mjcf.actuators import ActuatorConfig
+from rgdsl.mjcf.constants import SELF_PENETRATION_TOLERANCE
+from rgdsl.mjcf.emit import Placement, to_spec
+from rgdsl.robot.model import Robot
+
+if TYPE_CHECKING:
+    import mujoco
+
+    from rgdsl.terrain.format import Terrain
+
+__all__ = ["InvalidDesign", "check_design", "check_self_collision", "compile_model", "compile_spec"]
+
+
+class InvalidDesign(MjcfCompileError):
+    """A complete design that must not be simulated; ``reason`` says why in one sentence.
+
+    ``pairs`` lists the self-colliding (link, link) index pairs when that is the reason.
+    """
+
+    def __init__(self, reason: str, pairs: tuple[tuple[int, int], ...] = ()) -> None:
+        super().__init__(reason)
+        self.reason = reason
+        self.pairs = pairs
+
+
+def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """``spec.compile()`` with MuJoCo's refusal turned into :class:`MjcfCompileError`."""
+    try:
+        return spec.compile()
+    except ValueError as err:
+        raise MjcfCompileError(
+            f"MuJoCo rejected the emitted model: {err}. This is a bug in rgdsl's MJCF "
+            f"emission unless the robot has degenerate links; please report it."
+        ) from err
+
+
+def check_self_collision(robot: Robot, *, config: ActuatorConfig = ActuatorConfig()) -> list[tuple[int, int]]:
+    """Link pairs (i < j) whose geoms interpenetrate at the start pose, with no terrain.
+
+    Contacts MuJoCo filters (geoms in one rigid body, parent and child bodies) never count,
+    which mirrors the original's collision filter (§3). Sorted, without duplicates.
+    """
+    import mujoco
+
+    model = compile_spec(to_spec(robot, None, config=config))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    pairs: set[tuple[int, int]] = set()
+    for contact in data.contact[: data.ncon]:
+        if contact.dist >= -SELF_PENETRATION_TOLERANCE:
+            continue
+        a = names.link_of_geom_name(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom1) or "")
+        b = names.link_of_geom_name(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom2) or "")
+        if a is not None and b is not None:
+            pairs.add((min(a, b), max(a, b)))
+    return sorted(pairs)
+
+
+def check_design(robot: Robot, *, config: ActuatorConfig = ActuatorConfig()) -> InvalidDesign | None:
+    """Why ``robot`` must not be simulated, or ``None`` when it may be."""
+    pairs = check_self_collision(robot, config=config)
+    if not pairs:
+        return None
+    shown = ", ".join(
+        f"link {a} ({robot.links[a].symbol}) with link {b} ({robot.links[b].symbol})" for a, b in pairs[:4]
+    )
+    more = f" and {len(pairs) - 4} more pairs" if len(pairs) > 4 else ""
+    return InvalidDesign(
+        f"the design collides with itself at its start pose: {shown}{more}. The original rejects "
+        f"such designs before simulating them; change the joint rotations or link lengths.",
+        tuple(pairs),
+    )
+
+
+def compile_model(
+    robot: Robot,
+    terrain: Terrain | None = None,
+    *,
+    config: ActuatorConfig = ActuatorConfig(),
+    placement: Placement = "bullet",
+    validate: bool = True,
+) -> mujoco.MjModel:
+    """A compiled model of ``robot`` at its start pose on ``terrain``.
+
+    Raises :class:`InvalidDesign` when ``validate`` and the robot self-collides, and
+    :class:`MjcfCompileError` when MuJoCo refuses the model.
+    """
+    if validate:
+        invalid = check_design(robot, config=config)
+        if invalid is not None:
+            raise invalid
+    return compile_spec(to_spec(robot, terrain, config=config, placement=placement))

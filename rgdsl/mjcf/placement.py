@@ -1,0 +1,70 @@
+"""Start pose: the robot's front at x = 0 and its lowest point on the ground (§3, presimulate).
+
+The original reads the world AABB of every link after one step in an empty world and shifts
+the robot by (−upper.x, −lower.y, 0) (y up). Bullet's capsule AABB is loose: the rotated box
+of half sizes (L/2 + r, r, r). MuJoCo's ``geom_aabb`` for a capsule is the same local box, so
+``"bullet"`` placement reproduces the original; ``"tight"`` uses the exact capsule extents.
+Placement uses the pose at zero joint angles (mj_forward, no step).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from rgdsl.diag import MjcfCompileError
+from rgdsl.mjcf import names
+from rgdsl.robot.model import Robot
+
+if TYPE_CHECKING:
+    import mujoco
+
+__all__ = ["robot_aabb", "start_position"]
+
+
+def robot_aabb(
+    model: mujoco.MjModel, data: mujoco.MjData, *, tight: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """World (lower, upper) corners of all robot geoms at ``data``'s current pose."""
+    import mujoco
+
+    lows, highs = [], []
+    for g in range(model.ngeom):
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+        if names.link_of_geom_name(name) is None:
+            continue
+        rot = data.geom_xmat[g].reshape(3, 3)
+        pos = data.geom_xpos[g]
+        if tight:
+            half, radius = model.geom_size[g, 1], model.geom_size[g, 0]
+            axis = rot[:, 2]
+            if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CYLINDER:
+                extent = half * np.abs(axis) + radius * np.sqrt(np.clip(1.0 - axis * axis, 0, 1))
+            else:
+                extent = half * np.abs(axis) + radius
+            lows.append(pos - extent)
+            highs.append(pos + extent)
+        else:
+            centre = pos + rot @ model.geom_aabb[g, :3]
+            extent = np.abs(rot) @ model.geom_aabb[g, 3:]
+            lows.append(centre - extent)
+            highs.append(centre + extent)
+    return np.min(lows, axis=0), np.max(highs, axis=0)
+
+
+def start_position(spec: mujoco.MjSpec, robot: Robot, placement: str) -> tuple[float, float, float]:
+    """Root body position that puts the robot (in ``spec``, root at the origin) at its start."""
+    import mujoco
+
+    if placement not in ("bullet", "tight"):
+        raise MjcfCompileError(f"unknown placement {placement!r}; use 'bullet' or 'tight'")
+    try:
+        model = spec.compile()
+    except ValueError as err:
+        raise MjcfCompileError(f"MuJoCo rejected the robot model: {err}") from err
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    lower, upper = robot_aabb(model, data, tight=placement == "tight")
+    del robot
+    return (float(-upper[0]), 0.0, float(-lower[2]))

@@ -1,0 +1,138 @@
+"""Terrain generators (the original's seeded task terrains) and terrain → MJCF geometry.
+
+Each generator reproduces one of the original's ``tasks.py`` terrains in MuJoCo's frame
+(original (x, y, z) → MuJoCo (x, −z, y); original-semantics §5). Draws come from
+``numpy.random.RandomState(seed)`` in the original's order; where the original builds a
+second ``RandomState(seed)`` (gap and step heights) the generator does too, so seed 0 gives
+the original's seed-0 coordinates.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rgdsl.terrain.format import Box, Terrain
+
+if TYPE_CHECKING:
+    import mujoco
+
+__all__ = ["TERRAIN_CONAFFINITY", "TERRAIN_CONTYPE", "add_terrain", "generate_boxes"]
+
+#: Terrain geoms collide with robot geoms (contype 1) but not with each other.
+TERRAIN_CONTYPE, TERRAIN_CONAFFINITY = 2, 1
+
+
+def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
+    """All boxes of a validated terrain file: explicit ``[[box]]``es, then each generator's."""
+    color = top["color"]
+    seed = top["seed"]
+    boxes = [
+        Box(b["name"], b["center"], b["half_extents"], b["color"] or color) for b in sections.get("box", [])
+    ]
+    for name, make in _GENERATORS.items():
+        if name in sections:
+            boxes.extend(make(sections[name], seed, color))
+    return boxes
+
+
+def _ridges(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
+    """RidgedTerrainTask: ridge i at x = N(x_mean, x_std) + i·spacing, top top_first + i·top_step."""
+    rng = np.random.RandomState(seed)
+    hx, hy, hz = p["half_extents"]
+    out = []
+    for i in range(p["count"]):
+        x = float(rng.normal(p["x_mean"], p["x_std"])) + i * p["spacing"]
+        top = p["top_first"] + i * p["top_step"]
+        out.append(Box(f"ridge{i}", (x, 0.0, top - hz), (hx, hy, hz), color))
+    return out
+
+
+def _platforms(starts: list[float], ends: list[float], tops: list[float], p: dict[str, Any], color: tuple, stem: str) -> list[Box]:
+    out = []
+    for i, (a, b, top) in enumerate(zip(starts, ends, tops, strict=True)):
+        half = 0.5 * (b - a)
+        out.append(Box(f"{stem}{i}", (0.5 * (a + b), 0.0, top - p["half_height"]), (half, p["half_width"], p["half_height"]), color))
+    return out
+
+
+def _gaps(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
+    """GapTerrainTask: jittered gaps of growing width; platform i's top is N(0, i·top_std_step)."""
+    n = p["count"]
+    centres = p["first_center"] + p["spacing"] * np.arange(n) + np.random.RandomState(seed).normal(0.0, p["center_std"], n)
+    widths = np.linspace(p["width_min"], p["width_max"], n)
+    starts = [p["x_min"], *(float(c + w / 2) for c, w in zip(centres, widths, strict=True))]
+    ends = [*(float(c - w / 2) for c, w in zip(centres, widths, strict=True)), p["x_max"]]
+    heights = np.random.RandomState(seed)
+    tops = [float(heights.normal(0.0, p["top_std_step"] * i)) for i in range(n + 1)]
+    return _platforms(starts, ends, tops, p, color, "gap_platform")
+
+
+def _steps(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
+    """SteppedTerrainTask: jittered step edges; the top height is a random walk."""
+    n = p["count"]
+    edges = p["first_edge"] + p["spacing"] * np.arange(n) + np.random.RandomState(seed).normal(0.0, p["edge_std"], n)
+    starts = [p["x_min"], *(float(e) for e in edges)]
+    ends = [*(float(e) for e in edges), p["x_max"]]
+    walk = np.random.RandomState(seed)
+    tops, top = [], 0.0
+    for i in range(n + 1):
+        tops.append(top)
+        top += float(walk.normal(0.0, min(p["rise_std_step"] * i, p["rise_std_max"])))
+    return _platforms(starts, ends, tops, p, color, "step")
+
+
+def _slalom(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
+    """WallTerrainTask: wall i at x = N(first_x + i·spacing, x_std), y ~ y_means[i % k].
+
+    The original draws the lateral position along its z axis, which is MuJoCo's −y, so the
+    y jitter is the negated draw: y = −N(−y_mean, y_std), keeping the original's numbers.
+    """
+    rng = np.random.RandomState(seed)
+    means = p["y_means"]
+    out = []
+    for i in range(p["count"]):
+        x = float(rng.normal(p["first_x"] + i * p["spacing"], p["x_std"]))
+        y = -float(rng.normal(-means[i % len(means)], p["y_std"]))
+        out.append(Box(f"wall{i}", (x, y, p["center_z"]), p["half_extents"], color))
+    return out
+
+
+_GENERATORS = {"ridges": _ridges, "gaps": _gaps, "steps": _steps, "slalom": _slalom}
+
+
+def add_terrain(
+    spec: mujoco.MjSpec,
+    terrain: Terrain,
+    *,
+    link_friction: float | None = 0.9,
+    collide: bool = True,
+) -> None:
+    """Add ``terrain``'s boxes to ``spec``'s world body as static geoms named ``terrain_<box>``.
+
+    MuJoCo combines two geoms' friction with max, the original with a product. With
+    ``link_friction`` given (all robot links share it), every terrain geom gets the product
+    ``terrain.friction × link_friction`` and contact priority 1, so MuJoCo uses exactly that
+    value for robot–terrain contacts. ``collide=False`` turns the automatic contacts off (the
+    caller then adds explicit ``<pair>``s, e.g. when links differ in friction).
+    """
+    import mujoco
+
+    from rgdsl.mjcf.constants import CONDIM, ROLLING_FRICTION, TORSIONAL_FRICTION
+    from rgdsl.mjcf.names import terrain_geom_name
+
+    mu = terrain.friction if link_friction is None else terrain.friction * link_friction
+    for box in terrain.boxes:
+        geom = spec.worldbody.add_geom(
+            name=terrain_geom_name(box.name),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=box.center,
+            size=box.half_extents,
+            rgba=box.rgba,
+        )
+        geom.friction = (mu, TORSIONAL_FRICTION, ROLLING_FRICTION)
+        geom.condim = CONDIM
+        geom.priority = 1
+        geom.contype = TERRAIN_CONTYPE if collide else 0
+        geom.conaffinity = TERRAIN_CONAFFINITY if collide else 0
