@@ -9,8 +9,8 @@ import pytest
 from conftest import FROZEN_LAKE
 
 from rgdsl.derive import (
-    DeriveError,
     Derivation,
+    DeriveError,
     NoMatchError,
     Step,
     canonical_hash,
@@ -52,7 +52,7 @@ def test_match_index_beyond_the_applicable_ones_is_refused(standard) -> None:
 
 
 def test_unknown_rule_lists_the_available_ones(standard) -> None:
-    with pytest.raises(DeriveError, match="no rule 'fly'.*Available: make_robot"):
+    with pytest.raises(DeriveError, match=r"no rule .fly.*Available: make_robot"):
         derive(standard, [Step("fly")])
 
 

@@ -79,7 +79,7 @@ def test_another_grammar_name_is_refused(saved: Path, standard) -> None:
 
 def test_changed_grammar_is_refused_unless_forced(saved: Path, standard) -> None:
     edit(saved, grammar={"name": "standard", "hash": "f" * 64})
-    with pytest.raises(DesignFileError, match="changed since.*--force"):
+    with pytest.raises(DesignFileError, match=r"changed since.*--force"):
         load_design(saved, standard)
     assert load_design(saved, standard, force=True).complete
 
@@ -94,7 +94,7 @@ def test_partial_design_is_refused_where_complete_is_required(tmp_path, standard
 
 def test_derivation_that_no_longer_replays_is_refused(saved: Path, standard) -> None:
     edit(saved, derivation=[{"rule": "end_limb", "match": 0}])
-    with pytest.raises(DesignFileError, match="does not replay.*step 1"):
+    with pytest.raises(DesignFileError, match=r"does not replay.*step 1"):
         load_design(saved, standard)
 
 

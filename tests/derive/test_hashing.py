@@ -77,10 +77,14 @@ def test_joint_order_along_a_leg_is_part_of_the_identity() -> None:
 
 
 def test_same_design_reached_by_different_orders_shares_the_hash() -> None:
-    a = derive(GRAMMAR, [Step("make_robot"), Step("end_head"), Step("end_tail"),
-                         Step("make_body_without_legs")])
-    b = derive(GRAMMAR, [Step("make_robot"), Step("make_body_without_legs"),
-                         Step("end_tail"), Step("end_head")])
+    a = derive(
+        GRAMMAR,
+        [Step("make_robot"), Step("end_head"), Step("end_tail"), Step("make_body_without_legs")],
+    )
+    b = derive(
+        GRAMMAR,
+        [Step("make_robot"), Step("make_body_without_legs"), Step("end_tail"), Step("end_head")],
+    )
     assert canonical_hash(a) == canonical_hash(b)
 
 
@@ -94,8 +98,14 @@ def test_any_physical_attribute_separates_designs() -> None:
     G = leg([16])
     v = next(v for v in G if G.nodes[v]["label"].link.radius == 0.025)
     lab = G.nodes[v]["label"]
-    for field, value in [("length", 0.11), ("radius", 0.02), ("density", 2.0),
-                         ("friction", 0.5), ("shape", "cylinder"), ("base", True)]:
+    for field, value in [
+        ("length", 0.11),
+        ("radius", 0.02),
+        ("density", 2.0),
+        ("friction", 0.5),
+        ("shape", "cylinder"),
+        ("base", True),
+    ]:
         other = with_node_label(G, v, replace(lab, link=lab.link.with_values(**{field: value})))
         assert canonical_hash(other) != canonical_hash(G), field
 
@@ -103,8 +113,9 @@ def test_any_physical_attribute_separates_designs() -> None:
 def test_colour_and_type_name_are_display_only() -> None:
     G = leg([16])
     lab = G.nodes[0]["label"]
-    other = with_node_label(G, 0, replace(lab, link=lab.link.with_values(color=(1.0, 0.0, 0.0)),
-                                          type_name="red"))
+    other = with_node_label(
+        G, 0, replace(lab, link=lab.link.with_values(color=(1.0, 0.0, 0.0)), type_name="red")
+    )
     assert canonical_hash(other) == canonical_hash(G)
 
 

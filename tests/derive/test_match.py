@@ -26,7 +26,9 @@ def two_node_rule(symbol=None) -> Rule:
 
 
 def test_matches_come_in_lexicographic_order_of_host_indices() -> None:
-    G = chain("x", "x", "x", edges=[(2, 0, nt_edge("e")), (0, 1, nt_edge("e")), (1, 2, nt_edge("e"))])
+    G = chain(
+        "x", "x", "x", edges=[(2, 0, nt_edge("e")), (0, 1, nt_edge("e")), (1, 2, nt_edge("e"))]
+    )
     got = [m.nodes for m in iter_matches(two_node_rule(), G)]
     assert got == [(0, 1), (1, 2), (2, 0)]
 

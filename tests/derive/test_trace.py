@@ -7,12 +7,12 @@ from conftest import FROZEN_LAKE
 
 from rgdsl.derive import (
     apply_rule,
+    derive,
     first_applicable_match,
     initial_graph,
     is_complete,
     ordered_edges,
     replay_indices,
-    derive,
 )
 
 EXPECTED = [

@@ -10,14 +10,14 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "derive"))
 
-from fixtures import nt, nt_edge, standard_grammar  # noqa: E402
+from fixtures import nt, nt_edge, standard_grammar
 
-from rgdsl.derive import replay, replay_indices  # noqa: E402
-from rgdsl.derive.attrs import LinkAttrs  # noqa: E402
-from rgdsl.derive.design import from_records  # noqa: E402
-from rgdsl.derive.rule import NodeLabel  # noqa: E402
-from rgdsl.diag import DeriveError  # noqa: E402
-from rgdsl.robot import build_robot, find_root  # noqa: E402
+from rgdsl.derive import replay, replay_indices
+from rgdsl.derive.attrs import LinkAttrs
+from rgdsl.derive.design import from_records
+from rgdsl.derive.rule import NodeLabel
+from rgdsl.diag import DeriveError
+from rgdsl.robot import build_robot, find_root
 
 G0 = standard_grammar()
 FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
