@@ -23,7 +23,7 @@ import numpy as np
 from rgdsl.control.config import MPPIConfig, apply_overrides
 from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
-from rgdsl.diag import DesignFileError, EvaluationError
+from rgdsl.diag import DesignFileError
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -155,15 +155,9 @@ def _terrain_of(terrain: Any) -> tuple[Any, str]:
     """A terrain object and its name, from a name, a path or a terrain object."""
     if not isinstance(terrain, str | Path):
         return terrain, str(getattr(terrain, "name", terrain))
-    import rgdsl.terrain as terrains
+    from rgdsl.terrain import load_terrain
 
-    loader = getattr(terrains, "load_terrain", None)
-    if loader is None:
-        raise EvaluationError(
-            "rgdsl.terrain.load_terrain is not available in this installation, so terrain "
-            f"{str(terrain)!r} cannot be loaded; pass a terrain object instead."
-        )
-    loaded = loader(terrain)
+    loaded = load_terrain(terrain)
     return loaded, str(getattr(loaded, "name", terrain))
 
 

@@ -1,0 +1,159 @@
+"""``rgc eval``: evaluate one design with RoboGrammar's MPC procedure and report its reward.
+
+The design is a design file (``rgc derive -o design.json``) or a grammar plus a derivation
+(``--rules`` names or the original's ``--indices``). The evaluation runs with a progress bar
+on stderr, then prints the reward, validity, sim steps per second and wall time. ``-o``
+writes the full result (every constant, the applied controls) as JSON for ``rgc render
+--controls``. An invalid design (self-collision, divergence, an exploit above the bound) is
+a result, reported with its reason; problems with the inputs are errors (exit 1).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from rgdsl.diag import ConfigError, DesignFileError
+
+
+def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in values:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(
+                f"--set {item!r} is not of the form FIELD=VALUE (e.g. --set samples=32)."
+            )
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _load_grammar(spec: str) -> Any:
+    if spec.endswith(".dot"):
+        from rgdsl.lang.dot_import import load_dot
+
+        return load_dot(spec)
+    try:
+        from rgdsl.lang import load_grammar
+    except ImportError:
+        raise ConfigError(
+            f"cannot load grammar {spec!r}: the .rg compiler (rgdsl.lang.load_grammar) is not "
+            f"available in this installation; use a design file or an original .dot grammar."
+        ) from None
+    return load_grammar(spec)
+
+
+def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[Any, str]:
+    """The design graph named on the command line, and a label for the result."""
+    from rgdsl.derive import Step, derive, is_complete, replay, replay_indices
+
+    if source.endswith(".json") and Path(source).is_file():
+        if rules or indices:
+            raise ConfigError("--rules/--indices apply to a grammar, not to a design file.")
+        from rgdsl.derive.designfile import load_design
+
+        return load_design(source, require_complete=True).graph, source
+    if not (rules or indices):
+        raise ConfigError(
+            f"{source!r} is a grammar: give the derivation with --rules a,b,c or "
+            f"--indices 0,1,2 (or pass a design file from `rgc derive -o FILE`)."
+        )
+    grammar = _load_grammar(source)
+    if indices:
+        try:
+            numbers = [int(x) for x in indices.split(",") if x.strip()]
+        except ValueError:
+            raise ConfigError(f"--indices {indices!r} must be comma-separated integers.") from None
+        graph = replay(grammar, replay_indices(grammar, numbers))
+        label = f"{source} --indices {indices}"
+    else:
+        steps = [Step(name.strip()) for name in (rules or "").split(",") if name.strip()]
+        graph = derive(grammar, steps)
+        label = f"{source} --rules {rules}"
+    if not is_complete(graph):
+        raise DesignFileError(
+            f"{label}: the derivation leaves nonterminals, so there is no robot to evaluate; "
+            f"add rules until the design is complete."
+        )
+    return graph, label
+
+
+@click.command("eval")
+@click.argument("design")
+@click.option("--rules", default=None, help="Derivation as rule names: a,b,c.")
+@click.option("--indices", default=None, help="Derivation as the original's rule indices.")
+@click.option("--terrain", default="flat", show_default=True, help="Terrain name or file.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Controller seed.")
+@click.option("-j", "--threads", type=click.IntRange(min=1), default=None, help="Threads.")
+@click.option(
+    "--profile",
+    type=click.Choice(["paper", "quick", "tiny"]),
+    default="paper",
+    show_default=True,
+    help="paper: the original's constants; quick: ~10x cheaper screening; tiny: smoke tests.",
+)
+@click.option("--set", "sets", multiple=True, metavar="FIELD=VALUE", help="Override a field.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@click.option("--video", type=click.Path(dir_okay=False, path_type=Path), default=None)
+def eval_cmd(
+    design: str,
+    rules: str | None,
+    indices: str | None,
+    terrain: str,
+    seed: int,
+    threads: int | None,
+    profile: str,
+    sets: tuple[str, ...],
+    output: Path | None,
+    video: Path | None,
+) -> None:
+    """Evaluate DESIGN (a design file, or a grammar with --rules/--indices)."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from rgdsl.exec import evaluate
+
+    overrides = _parse_sets(sets)
+    graph, label = _design_graph(design, rules, indices)
+    console = Console(stderr=True)
+    with Progress(
+        TextColumn("evaluating"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total} control steps"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("eval", total=None)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        result = evaluate(
+            graph,
+            terrain=terrain,
+            profile=profile,
+            overrides=overrides,
+            seed=seed,
+            nthread=threads,
+            progress=progress,
+            label=label,
+        )
+    if result.valid:
+        click.echo(f"reward      {result.reward:.4f}  (valid)")
+    else:
+        click.echo(f"reward      invalid: {result.reason}")
+    click.echo(f"terrain     {result.terrain}  profile {profile}  seed {seed}")
+    nthread = result.config.get("nthread")
+    click.echo(f"sim steps   {result.sim_steps:,}  ({result.steps_per_second:,.0f} steps/s)")
+    click.echo(f"wall time   {result.wall_time:.2f} s on {nthread} thread(s)")
+    if output is not None:
+        output.write_text(result.to_json(), encoding="utf-8")
+        click.echo(f"wrote {output}")
+    if video is not None:
+        from rgdsl.exec.video import write_video
+
+        write_video(graph, result, video)
+        click.echo(f"wrote {video}")
