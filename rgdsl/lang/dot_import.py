@@ -16,8 +16,10 @@ every independent problem of the file is reported at once.
 Mapping (the conventions the ``.rg`` compiler shares)
 -----------------------------------------------------
 - Symbols: every non-empty node ``label``/``require_label`` is a nonterminal node symbol and
-  every non-empty edge ``label``/``require_label`` a nonterminal edge symbol, in order of first
-  appearance; ``link`` (node) and ``joint`` (edge) are the terminal symbols.
+  every non-empty edge ``label``/``require_label`` a nonterminal edge symbol; ``link`` (node)
+  and ``joint`` (edge) are the terminal symbols. They are listed in the compiler's canonical
+  order (nonterminal nodes, nonterminal edges, terminal nodes, terminal edges, each group
+  sorted by name), so equal grammars have equal symbol tuples whatever the source.
 - A node whose merged attributes have a ``shape`` is a terminal link,
   ``NodeLabel("link", LinkAttrs(...))``; otherwise ``NodeLabel(label)``. An edge with a
   ``type`` other than ``none`` is a terminal joint, ``EdgeLabel("joint", JointAttrs(...))``;
@@ -65,7 +67,9 @@ RG162   warning   a kept node gets attributes without a ``require_label``: the
                   original merges them into whatever host node matched
 RG163   warning   an attribute is accepted but has no effect (label on a terminal
                   link or joint, ``scale``, attributes of a preserved R edge)
-RG164   error     no start symbol: the first rule's pattern is not one labelled node
+RG164   error     no start symbol can be found (or the given one is not a node label)
+RG165   error     a label clashes with another symbol (``link``/``joint``, or an edge
+                  label that is also a node label)
 ======  ========  =================================================================
 
 Unknown keys are a warning, not an error, because the original accepts (and ignores) them and
@@ -963,6 +967,24 @@ def import_dot(
     if any(d.is_error for d in diags):
         return None, diags
 
+    clashes = [
+        (label, kind)
+        for kind, labels in (("node", builder.node_symbols), ("edge", builder.edge_symbols))
+        for label in labels
+        if label in (LINK_SYMBOL, JOINT_SYMBOL)
+        or (kind == "edge" and label in builder.node_symbols)
+    ]
+    for label, kind in clashes:
+        builder.error(
+            "RG165",
+            f"{kind} label {label!r} clashes with "
+            + ("a terminal symbol" if label in (LINK_SYMBOL, JOINT_SYMBOL) else "a node label")
+            + " of the same name; a symbol has one meaning",
+            None,
+            "rename the label in every rule that uses it",
+        )
+    if clashes:
+        return None, diags
     if start is None:
         start = _start_symbol(rules)
     if start is None:
@@ -984,8 +1006,8 @@ def import_dot(
         return None, diags
 
     symbols = (
-        *(Symbol(s, "node", False) for s in builder.node_symbols),
-        *(Symbol(s, "edge", False) for s in builder.edge_symbols),
+        *(Symbol(s, "node", False) for s in sorted(builder.node_symbols)),
+        *(Symbol(s, "edge", False) for s in sorted(builder.edge_symbols)),
         Symbol(LINK_SYMBOL, "node", True),
         Symbol(JOINT_SYMBOL, "edge", True),
     )
