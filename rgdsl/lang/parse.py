@@ -1,0 +1,320 @@
+"""Text → syntax tree (:mod:`rgdsl.lang.ast`), reporting every independent syntax error.
+
+The grammar (``rg.lark``, package data) is LALR(1) with lark's contextual lexer, so a whole
+file parses in one pass and the parser object is built once per process (:func:`get_parser`).
+
+Error recovery
+--------------
+A valid file is parsed in one go. When that fails, the file is cut into *chunks* at the
+keywords that can only start a top-level statement (``rule``, ``node``, ``link`` at brace
+depth 0, ...) and each chunk is parsed on its own, so each broken statement reports its own
+first error and a broken rule cannot hide the errors of the rules after it. A chunk that ends
+in the middle of a statement is reported at the keyword that cut it ("the previous statement
+is unfinished"). Positions are mapped back to the whole file; lark's end-of-input errors
+(line ``-1``) are mapped to the end of the file or chunk.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from typing import Any
+
+from lark import Lark, Token, Transformer, UnexpectedInput, v_args
+from lark.tree import Meta
+
+from rgdsl.diag import Diagnostic, Severity, Span
+from rgdsl.lang import ast
+from rgdsl.lang.syntax_errors import describe_syntax_error
+
+__all__ = [
+    "MAX_SOURCE_BYTES",
+    "MAX_SYNTAX_ERRORS",
+    "decode_source",
+    "get_parser",
+    "parse_text",
+]
+
+#: Files larger than this are refused (RG111): no grammar is anywhere near it, and it bounds
+#: the time a hostile input can take.
+MAX_SOURCE_BYTES = 2 * 1024 * 1024
+#: Syntax errors reported per file before giving up (RG112).
+MAX_SYNTAX_ERRORS = 50
+
+
+@lru_cache(maxsize=1)
+def get_parser() -> Lark:
+    """The process-wide LALR parser for ``.rg`` (built once; lark caches its tables on disk)."""
+    return Lark.open_from_package(
+        "rgdsl.lang",
+        "rg.lark",
+        parser="lalr",
+        lexer="contextual",
+        propagate_positions=True,
+        maybe_placeholders=True,
+        cache=True,
+    )
+
+
+def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
+    """Bytes of a file → text, or an RG110/RG111 diagnostic when it is not usable text."""
+    if len(data) > MAX_SOURCE_BYTES:
+        return None, [
+            Diagnostic(
+                "RG111",
+                Severity.ERROR,
+                f"file is too large ({len(data)} bytes; the limit is {MAX_SOURCE_BYTES})",
+                Span(path, 1, 1),
+                help="a grammar is a few kilobytes; is this the right file?",
+            )
+        ]
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data.count(b"\n", 0, err.start) + 1
+        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        return None, [
+            Diagnostic(
+                "RG110",
+                Severity.ERROR,
+                f"file is not valid UTF-8 text (byte 0x{data[err.start]:02x} at offset "
+                f"{err.start})",
+                Span(path, line, col),
+                help="save the file as UTF-8; .rg files are plain text",
+            )
+        ]
+    return text.removeprefix("\ufeff"), []
+
+
+def parse_text(text: str, *, path: str = "<string>") -> tuple[ast.Module | None, list[Diagnostic]]:
+    """Parse ``text``; returns the module, or ``None`` and one diagnostic per broken statement."""
+    if len(text) > MAX_SOURCE_BYTES:
+        return decode_source(text.encode("utf-8", "replace"), path)  # type: ignore[return-value]
+    parser = get_parser()
+    try:
+        tree = parser.parse(text)
+    except UnexpectedInput:
+        return None, _collect_errors(text, path)
+    except RecursionError:  # pragma: no cover - LALR is iterative; belt and braces
+        return None, [Diagnostic("RG100", Severity.ERROR, "input is nested too deeply")]
+    return _ToAst(path).transform(tree), []
+
+
+# --------------------------------------------------------------------------------------------
+# Syntax tree construction
+# --------------------------------------------------------------------------------------------
+
+
+def _tok_span(path: str, tok: Token) -> Span:
+    return Span(path, tok.line or 1, tok.column or 1, tok.end_line, tok.end_column)
+
+
+def _meta_span(path: str, meta: Meta) -> Span | None:
+    if getattr(meta, "empty", True):
+        return None
+    return Span(path, meta.line, meta.column, meta.end_line, meta.end_column)
+
+
+@v_args(meta=True)
+class _ToAst(Transformer):
+    """lark tree → :mod:`rgdsl.lang.ast`; one method per grammar rule."""
+
+    def __init__(self, path: str) -> None:
+        super().__init__()
+        self.path = path
+
+    def _name(self, tok: Token | None) -> ast.Name | None:
+        return None if tok is None else ast.Name(str(tok), _tok_span(self.path, tok))
+
+    def _sp(self, meta: Meta) -> Span | None:
+        return _meta_span(self.path, meta)
+
+    def start(self, meta: Meta, items: list[Any]) -> ast.Module:
+        return ast.Module(tuple(items), path=self.path)
+
+    def pragma(self, meta: Meta, c: list[Any]) -> ast.Pragma:
+        return ast.Pragma(str(c[1]), self._sp(meta))
+
+    def grammar_decl(self, meta: Meta, c: list[Any]) -> ast.GrammarDecl:
+        return ast.GrammarDecl(self._name(c[1]), self._sp(meta))
+
+    def start_decl(self, meta: Meta, c: list[Any]) -> ast.StartDecl:
+        return ast.StartDecl(self._name(c[1]), self._sp(meta))
+
+    def max_steps_decl(self, meta: Meta, c: list[Any]) -> ast.MaxStepsDecl:
+        return ast.MaxStepsDecl(str(c[1]), self._sp(meta))
+
+    def name_list(self, meta: Meta, c: list[Any]) -> tuple[ast.Name, ...]:
+        return tuple(self._name(t) for t in c if t.type == "NAME")
+
+    def symbol_decl(self, meta: Meta, c: list[Any]) -> ast.SymbolDecl:
+        return ast.SymbolDecl(str(c[0]), False, c[1], self._sp(meta))
+
+    def terminal_decl(self, meta: Meta, c: list[Any]) -> ast.SymbolDecl:
+        return ast.SymbolDecl(str(c[1]), True, c[2], self._sp(meta))
+
+    def _type(self, kind: str, meta: Meta, c: list[Any]) -> ast.TypeDecl:
+        # LINK NAME [COLON NAME] [FROM NAME] attr_block
+        _, name, _, symbol, _, base, attrs = c
+        return ast.TypeDecl(
+            kind, self._name(name), self._name(symbol), self._name(base), attrs, self._sp(meta)
+        )
+
+    def link_type(self, meta: Meta, c: list[Any]) -> ast.TypeDecl:
+        return self._type("link", meta, c)
+
+    def joint_type(self, meta: Meta, c: list[Any]) -> ast.TypeDecl:
+        return self._type("joint", meta, c)
+
+    def attr_block(self, meta: Meta, c: list[Any]) -> ast.AttrBlock:
+        return ast.AttrBlock(tuple(a for a in c if isinstance(a, ast.Attr)), self._sp(meta))
+
+    def attr(self, meta: Meta, c: list[Any]) -> ast.Attr:
+        return ast.Attr(self._name(c[0]), c[2], self._sp(meta))
+
+    def quantity(self, meta: Meta, c: list[Any]) -> ast.Quantity:
+        number, unit = c
+        text, unit_span = (None, None) if unit is None else unit
+        return ast.Quantity(str(number), text, self._sp(meta), unit_span)
+
+    def unit(self, meta: Meta, c: list[Any]) -> tuple[str, Span | None]:
+        return "".join(str(t) for t in c if t is not None), self._sp(meta)
+
+    def word(self, meta: Meta, c: list[Any]) -> ast.Word:
+        return ast.Word(str(c[0]), self._sp(meta))
+
+    def boolean(self, meta: Meta, c: list[Any]) -> ast.Boolean:
+        return ast.Boolean(c[0].type == "TRUE", self._sp(meta))
+
+    def vector(self, meta: Meta, c: list[Any]) -> ast.Vector:
+        return ast.Vector(tuple(q for q in c if isinstance(q, ast.Quantity)), self._sp(meta))
+
+    def rotation(self, meta: Meta, c: list[Any]) -> ast.Rotation:
+        return ast.Rotation(c[0], c[2], self._sp(meta))
+
+    def rule_block(self, meta: Meta, c: list[Any]) -> ast.RuleBlock:
+        return ast.RuleBlock(self._name(c[1]), c[3], c[4], self._sp(meta))
+
+    def rule_refine(self, meta: Meta, c: list[Any]) -> ast.RuleRefine:
+        return ast.RuleRefine(self._name(c[1]), self._name(c[3]), self._name(c[5]), self._sp(meta))
+
+    def _block(self, side: str, meta: Meta, c: list[Any]) -> ast.Block:
+        stmts = tuple(s for s in c if isinstance(s, (ast.NodeStmt, ast.EdgeStmt)))
+        return ast.Block(side, stmts, self._sp(meta))
+
+    def lhs_block(self, meta: Meta, c: list[Any]) -> ast.Block:
+        return self._block("lhs", meta, c)
+
+    def rhs_block(self, meta: Meta, c: list[Any]) -> ast.Block:
+        return self._block("rhs", meta, c)
+
+    def node_stmt(self, meta: Meta, c: list[Any]) -> ast.NodeStmt:
+        name, _, target, attrs = c
+        return ast.NodeStmt(self._name(name), self._name(target), attrs, self._sp(meta))
+
+    def edge_stmt(self, meta: Meta, c: list[Any]) -> ast.EdgeStmt:
+        source, _, target, _, label, attrs, mirrored, _, alias = c
+        return ast.EdgeStmt(
+            self._name(source),
+            self._name(target),
+            self._name(label),
+            attrs,
+            mirrored is not None,
+            self._name(alias),
+            self._sp(meta),
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# Multi-error recovery
+# --------------------------------------------------------------------------------------------
+
+#: Reserved keywords that can only start a top-level statement (``node``/``edge`` also follow
+#: ``terminal``). A chunk boundary is placed before each of them, at any brace depth.
+_STATEMENT_KEYWORDS = frozenset({"rg", "grammar", "start", "max_steps", "node", "edge", "rule"})
+_STATEMENT_KEYWORDS_TERMINAL = frozenset({"terminal"})
+#: ``link``/``joint`` start a statement only at depth 0 and when no name is expected.
+_TYPE_KEYWORDS = frozenset({"link", "joint"})
+_EXPECTS_NAME = frozenset(
+    {"terminal", "node", "edge", ":", "=>", ",", "from", "start", "grammar", "rule", "as"}
+    | _TYPE_KEYWORDS
+)
+_SCAN = re.compile(r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[^\sA-Za-z_#]+")
+
+
+def _chunk_starts(text: str) -> list[int]:
+    """Offsets where top-level statements probably start (always including 0)."""
+    starts = [0]
+    depth = 0
+    prev = ""
+    for m in _SCAN.finditer(text):
+        tok = m.group()
+        if tok.startswith("#"):
+            continue
+        split = False
+        if tok in _STATEMENT_KEYWORDS_TERMINAL:
+            split = True
+        elif tok in _STATEMENT_KEYWORDS:
+            split = not (tok in ("node", "edge") and prev == "terminal")
+        elif tok in _TYPE_KEYWORDS:
+            split = depth == 0 and prev not in _EXPECTS_NAME
+        if split:
+            depth = 0
+            if m.start() > starts[-1]:
+                starts.append(m.start())
+        elif tok in ("{", "["):
+            depth += 1
+        elif tok in ("}", "]"):
+            depth = max(0, depth - 1)
+        prev = tok
+    return starts
+
+
+def _position(text: str, offset: int) -> tuple[int, int]:
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+def _collect_errors(text: str, path: str) -> list[Diagnostic]:
+    """One diagnostic per chunk that fails to parse (see the module docstring)."""
+    parser = get_parser()
+    starts = _chunk_starts(text)
+    bounds = list(zip(starts, [*starts[1:], len(text)], strict=True))
+    diags: list[Diagnostic] = []
+    line0, col0, at = 1, 1, 0
+    for index, (begin, end) in enumerate(bounds):
+        # Track the (line, column) of `begin` incrementally: O(len(text)) overall.
+        line0 += text.count("\n", at, begin)
+        nl = text.rfind("\n", at, begin)
+        col0 = begin - nl if nl >= 0 else col0 + (begin - at)
+        at = begin
+        chunk = text[begin:end]
+        try:
+            parser.parse(chunk)
+        except UnexpectedInput as err:
+            next_word = None
+            if index + 1 < len(bounds):
+                m = _SCAN.match(text, end)
+                next_word = m.group() if m else None
+            diags.append(
+                describe_syntax_error(
+                    err, chunk, path=path, line0=line0, col0=col0, cut_by=next_word
+                )
+            )
+            if len(diags) >= MAX_SYNTAX_ERRORS:
+                last = diags[-1].span
+                diags.append(
+                    Diagnostic(
+                        "RG112",
+                        Severity.NOTE,
+                        f"too many syntax errors; stopped after {MAX_SYNTAX_ERRORS}",
+                        last,
+                    )
+                )
+                break
+    if not diags:  # the whole file failed but no chunk did: report the whole-file error
+        try:
+            parser.parse(text)
+        except UnexpectedInput as err:
+            diags.append(describe_syntax_error(err, text, path=path, line0=1, col0=1))
+    return diags

@@ -1,0 +1,293 @@
+"""Friendly syntax errors: lark exceptions → :class:`~rgdsl.diag.Diagnostic` with a stable code.
+
+The :data:`SYNTAX_ERRORS` catalogue pairs each message with malformed examples. lark's
+``UnexpectedInput.match_examples`` re-parses the examples and picks the entry whose parser
+state matches the real error's (the technique lark uses for its own grammar language). The
+examples double as tests: ``tests/lang/test_syntax_errors.py`` checks that each one produces
+its own code. Errors outside the catalogue get a generic message listing the expected tokens
+by their user-facing spelling (never lark's internal terminal names).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lark import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from rgdsl.diag import Diagnostic, Severity, Span
+
+__all__ = ["SYNTAX_ERRORS", "SyntaxErrorEntry", "describe_syntax_error", "token_description"]
+
+
+@dataclass(frozen=True)
+class SyntaxErrorEntry:
+    code: str
+    message: str
+    help: str
+    examples: tuple[str, ...]
+
+
+SYNTAX_ERRORS: tuple[SyntaxErrorEntry, ...] = (
+    SyntaxErrorEntry(
+        "RG103",
+        "missing ',' between attributes",
+        "separate attributes with commas: `{ length: 0.1 m, radius: 0.02 m }`",
+        (
+            "link a { length: 1 m radius: 1 m }",
+            "link a { friction: 1 radius: 1 m }",
+            "link a { shape: capsule base: true }",
+            "link a { base: true shape: capsule }",
+            "link a { color: [1, 0, 0] base: true }",
+            "joint j { rotation: 90 deg about [0, 1, 0] axis: [1, 0, 0] }",
+        ),
+    ),
+    SyntaxErrorEntry(
+        "RG104",
+        "expected ':' after the attribute name",
+        "attributes are written `name: value`",
+        ("link a { length 1 m }", "link a { radius }", "link a { shape capsule }"),
+    ),
+    SyntaxErrorEntry(
+        "RG105",
+        "a rule block holds an `lhs { ... }` block followed by an `rhs { ... }` block",
+        "write `rule NAME { lhs { PATTERN } rhs { REPLACEMENT } }`",
+        (
+            "rule r { rhs { a } }",
+            "rule r { a: b }",
+            "rule r { lhs { a: b } }",
+            "rule r { lhs { a: b } lhs { a } }",
+            "rule r { lhs { a: b } rhs { a } rhs { } }",
+        ),
+    ),
+    SyntaxErrorEntry(
+        "RG106",
+        "missing value after ':'",
+        "give the attribute a value, e.g. `length: 0.1 m` or `axis: [1, 0, 0]`",
+        ("link a { length: }", "link a { length: , radius: 1 m }"),
+    ),
+    SyntaxErrorEntry(
+        "RG107",
+        "expected '{' or ':' after the rule name",
+        "a rule is `rule NAME { lhs { ... } rhs { ... } }` or `rule NAME: SYMBOL => TARGET`",
+        ("rule r lhs { }", "rule r rule", "rule r"),
+    ),
+    SyntaxErrorEntry(
+        "RG109",
+        "missing '}'",
+        "every '{' needs a matching '}'",
+        (
+            "link a { length: 1 m",
+            "rule r { lhs { a: b } rhs { a: b }",
+            "rule r { lhs { a: b } rhs { a: b",
+            "rule r { lhs { a: b",
+        ),
+    ),
+    SyntaxErrorEntry(
+        "RG113",
+        "a refinement is written `rule NAME: SYMBOL => TARGET`",
+        "use `=>` between the symbol and its target, e.g. `rule r: body => body_segment`",
+        ("rule r: a b", "rule r: a -> b", "rule r: a =>", "rule r: a"),
+    ),
+    SyntaxErrorEntry(
+        "RG114",
+        "edge modifiers come in the order `: TYPE { ... } mirrored as NAME`",
+        "write e.g. `a -> b: mount_joint mirrored`",
+        (
+            "rule r { lhs { a: b } rhs { a -> c mirrored: t } }",
+            "rule r { lhs { a: b } rhs { a -> c as e: t } }",
+            "rule r { lhs { a: b } rhs { a -> c mirrored { } } }",
+        ),
+    ),
+    SyntaxErrorEntry(
+        "RG115",
+        "missing ',' between symbol names",
+        "declare several symbols as `node a, b, c`",
+        ("node a b", "edge a b", "terminal node a b", "node a, b c"),
+    ),
+    SyntaxErrorEntry(
+        "RG116",
+        "a rotation is written `ANGLE about [x, y, z]`",
+        "e.g. `rotation: 90 deg about [0, 1, 0]`",
+        ("joint j { rotation: 90 deg [0, 1, 0] }", "joint j { rotation: 90 deg about }"),
+    ),
+    SyntaxErrorEntry(
+        "RG117",
+        "expected a number",
+        "e.g. `rg 1` or `max_steps 40`",
+        ("max_steps x", "rg x", "max_steps", "rg"),
+    ),
+)
+
+_CATALOGUE = {e.code: e for e in SYNTAX_ERRORS}
+
+_FRIENDLY = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "COLON": "':'",
+    "COMMA": "','",
+    "LBRACE": "'{'",
+    "RBRACE": "'}'",
+    "LBRACKET": "'['",
+    "RBRACKET": "']'",
+    "ARROW": "'->'",
+    "REFINE": "'=>'",
+    "SLASH": "'/'",
+    "STAR": "'*'",
+    "$END": "end of file",
+}
+KEYWORDS = frozenset(
+    {
+        "RG",
+        "GRAMMAR",
+        "START",
+        "MAX_STEPS",
+        "NODE",
+        "EDGE",
+        "TERMINAL",
+        "LINK",
+        "JOINT",
+        "RULE",
+        "LHS",
+        "RHS",
+        "AS",
+        "MIRRORED",
+        "ABOUT",
+        "FROM",
+        "TRUE",
+        "FALSE",
+    }
+)
+
+_CHAR_HELP = {
+    "=": "attributes are written `name: value`, with a colon",
+    ";": "statements need no ';': put them on separate lines",
+    '"': "there are no strings in .rg: write names bare",
+    "'": "there are no strings in .rg: write names bare",
+    "(": "vectors are written in square brackets: `[x, y, z]`",
+    "-": "edges are written `a -> b`; negative numbers as `-0.5`",
+    ".": "numbers are written `0.5` or `.5`",
+}
+
+
+def token_description(type_: str) -> str:
+    """User-facing spelling of a terminal name (``'rule'``, ``a name``, ``'{'``...)."""
+    if type_ in _FRIENDLY:
+        return _FRIENDLY[type_]
+    if type_ in KEYWORDS:
+        return f"'{type_.lower()}'"
+    return type_.lower()
+
+
+def _expected(names: set[str] | frozenset[str] | None) -> str:
+    shown = sorted({token_description(n) for n in names or () if not n.startswith("__")})
+    if not shown:
+        return ""
+    if len(shown) > 8:
+        shown = [*shown[:8], "..."]
+    return "expected " + ", ".join(shown)
+
+
+def _parse_example(text: str) -> object:
+    from rgdsl.lang.parse import get_parser
+
+    return get_parser().parse(text)
+
+
+def classify(err: UnexpectedInput) -> str | None:
+    """The catalogue code whose examples fail in the same parser state as ``err``."""
+    if not isinstance(err, (UnexpectedToken, UnexpectedEOF)):
+        return None
+    try:
+        return err.match_examples(
+            _parse_example,
+            {e.code: list(e.examples) for e in SYNTAX_ERRORS},
+            use_accepts=True,
+        )
+    except Exception:  # pragma: no cover - a broken catalogue must not hide the real error
+        return None
+
+
+def describe_syntax_error(
+    err: UnexpectedInput,
+    text: str,
+    *,
+    path: str,
+    line0: int = 1,
+    col0: int = 1,
+    cut_by: str | None = None,
+) -> Diagnostic:
+    """A diagnostic for ``err``, raised while parsing ``text`` (a chunk starting at line0:col0).
+
+    ``cut_by`` is the keyword that starts the next chunk, when there is one: an error at the
+    chunk's end is then reported at that keyword, as an unfinished statement.
+    """
+    at_end = isinstance(err, UnexpectedEOF) or (
+        isinstance(err, UnexpectedToken) and err.token.type == "$END"
+    )
+    if at_end or err.line is None or err.line < 1:
+        line, col = _end_position(text)
+    else:
+        line, col = err.line, err.column
+    if line == 1:
+        col += col0 - 1
+    line += line0 - 1
+    span = Span(path, line, col)
+
+    if isinstance(err, UnexpectedCharacters):
+        char = err.char
+        shown = repr(char) if char.isprintable() else f"U+{ord(char):04X}"
+        return Diagnostic(
+            "RG101",
+            Severity.ERROR,
+            f"unexpected character {shown}",
+            Span(path, line, col, line, col + 1),
+            help=_CHAR_HELP.get(char, _expected(err.allowed) or None),
+        )
+
+    expected = _expected(getattr(err, "accepts", None) or getattr(err, "expected", None))
+    where = f" before '{cut_by}'" if at_end and cut_by else ""
+    code = classify(err)
+    if code is not None:
+        entry = _CATALOGUE[code]
+        return Diagnostic(
+            code,
+            Severity.ERROR,
+            entry.message + where,
+            span,
+            help=entry.help,
+            notes=(expected,) if expected else (),
+        )
+    if at_end:
+        message = (
+            f"unexpected '{cut_by}': the statement before it is unfinished"
+            if cut_by
+            else "unexpected end of file: the last statement is unfinished"
+        )
+        return Diagnostic("RG102", Severity.ERROR, message, span, help=expected or None)
+    tok = err.token  # type: ignore[union-attr]
+    end = Span(path, line, col, line, col + len(str(tok)))
+    expects = getattr(err, "accepts", None) or getattr(err, "expected", set())
+    if tok.type in KEYWORDS and "NAME" in expects:
+        return Diagnostic(
+            "RG108",
+            Severity.ERROR,
+            f"'{tok}' is a keyword and cannot be used as a name",
+            end,
+            help=f"choose another name, e.g. '{tok}_'",
+        )
+    return Diagnostic(
+        "RG100",
+        Severity.ERROR,
+        f"unexpected {token_description(tok.type)} '{tok}'"
+        if tok.type in ("NAME", "NUMBER")
+        else f"unexpected {token_description(tok.type)}",
+        end,
+        help=expected or None,
+    )
+
+
+def _end_position(text: str) -> tuple[int, int]:
+    """(line, column) of the end of ``text`` (where the next chunk, if any, begins)."""
+    offset = len(text)
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1

@@ -1,0 +1,295 @@
+"""Attribute schemas and unit conversion: ``.rg`` values → SI field values of the attrs records.
+
+Each attribute a link or joint accepts is described by an :class:`AttrSpec` (its record field,
+its kind of value, its dimension). :func:`convert` checks one written value against its spec
+and returns the SI value, or a diagnostic: RG202 unknown attribute, RG203 wrong type, RG204
+missing unit, RG205 wrong unit dimension, RG206 unknown unit, RG214 value out of range.
+
+Every number is stored as a Python ``float`` (never an ``int``), because the grammar's content
+hash distinguishes ``1`` from ``1.0``; angles go through :func:`math.radians`, so a ``.rg``
+file and a DOT file with the same degrees compile to bit-identical radians.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from rgdsl.diag import Diagnostic, Severity, Span
+from rgdsl.lang import ast
+
+__all__ = [
+    "EDGE_ONLY_ATTRS",
+    "JOINT_ATTRS",
+    "LINK_ATTRS",
+    "UNITS",
+    "AttrSpec",
+    "convert",
+    "did_you_mean",
+]
+
+Dimension = Literal["length", "angle", "linear_density", "torque"]
+
+#: unit spelling -> (dimension, function to SI)
+UNITS: dict[str, tuple[Dimension, Callable[[float], float]]] = {
+    "m": ("length", lambda v: v),
+    "cm": ("length", lambda v: v / 100.0),
+    "mm": ("length", lambda v: v / 1000.0),
+    "deg": ("angle", math.radians),
+    "rad": ("angle", lambda v: v),
+    "kg/m": ("linear_density", lambda v: v),
+    "g/m": ("linear_density", lambda v: v / 1000.0),
+    "N*m": ("torque", lambda v: v),
+    "Nm": ("torque", lambda v: v),
+}
+_DIMENSION_WORDS = {
+    "length": "a length (m, cm, mm)",
+    "angle": "an angle (deg, rad)",
+    "linear_density": "a mass per length (kg/m, g/m)",
+    "torque": "a torque (N*m, Nm)",
+}
+
+Kind = Literal["number", "enum", "bool", "vec3", "color", "rotation", "angle_pair"]
+
+
+@dataclass(frozen=True)
+class AttrSpec:
+    """How one ``.rg`` attribute is written and which record field it fills."""
+
+    field: str
+    kind: Kind
+    dimension: Dimension | None = None
+    choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    positive: bool = False
+
+
+LINK_ATTRS: dict[str, AttrSpec] = {
+    "shape": AttrSpec("shape", "enum", choices=("capsule", "cylinder")),
+    "length": AttrSpec("length", "number", "length", minimum=0.0),
+    "radius": AttrSpec("radius", "number", "length", positive=True),
+    "density": AttrSpec("density", "number", "linear_density", minimum=0.0),
+    "friction": AttrSpec("friction", "number", minimum=0.0),
+    "color": AttrSpec("color", "color"),
+    "base": AttrSpec("base", "bool"),
+}
+
+JOINT_ATTRS: dict[str, AttrSpec] = {
+    "type": AttrSpec("type", "enum", choices=("hinge", "fixed", "free")),
+    "offset": AttrSpec("offset", "number"),
+    "rotation": AttrSpec("rotation", "rotation"),
+    "axis": AttrSpec("axis", "vec3"),
+    "kp": AttrSpec("kp", "number", minimum=0.0),
+    "kd": AttrSpec("kd", "number", minimum=0.0),
+    "torque": AttrSpec("torque", "number", "torque", minimum=0.0),
+    "control": AttrSpec("control", "enum", choices=("position", "velocity")),
+    "limits": AttrSpec("limits", "angle_pair"),
+    "color": AttrSpec("color", "color"),
+}
+
+#: Attributes of a rule's right-hand edge that belong to the edge, not to its joint.
+EDGE_ONLY_ATTRS: dict[str, AttrSpec] = {"mirror": AttrSpec("mirror", "bool")}
+
+
+def did_you_mean(word: str, choices: list[str] | tuple[str, ...] | set[str]) -> str | None:
+    """``"did you mean 'x'?"`` for the closest choice, if any is close."""
+    close = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.6)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+def _err(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
+    return Diagnostic(code, Severity.ERROR, message, span, help=help)
+
+
+class _Bad(Exception):
+    """Internal: carries the diagnostic of a rejected value."""
+
+    def __init__(self, diag: Diagnostic) -> None:
+        super().__init__(diag.message)
+        self.diag = diag
+
+
+def _number(q: ast.Value, name: str, dimension: Dimension | None) -> float:
+    if not isinstance(q, ast.Quantity):
+        raise _Bad(_err("RG203", f"'{name}' takes a number", q.span, _example(dimension)))
+    value = q.number
+    if not math.isfinite(value):
+        raise _Bad(_err("RG203", f"'{name}' must be a finite number, not {q.text}", q.span))
+    if dimension is None:
+        if q.unit is not None:
+            raise _Bad(
+                _err(
+                    "RG205",
+                    f"'{name}' is a plain number and takes no unit (got '{q.unit}')",
+                    q.unit_span or q.span,
+                    f"write `{name}: {q.text}`",
+                )
+            )
+        return float(value)
+    if q.unit is None:
+        raise _Bad(
+            _err(
+                "RG204",
+                f"'{name}' is {_DIMENSION_WORDS[dimension]} and needs a unit",
+                q.span,
+                f"write e.g. `{q.text} {_default_unit(dimension)}`",
+            )
+        )
+    if q.unit not in UNITS:
+        hint = did_you_mean(q.unit, list(UNITS))
+        raise _Bad(
+            _err(
+                "RG206",
+                f"unknown unit '{q.unit}'",
+                q.unit_span or q.span,
+                hint or f"units: {', '.join(UNITS)}",
+            )
+        )
+    unit_dim, to_si = UNITS[q.unit]
+    if unit_dim != dimension:
+        raise _Bad(
+            _err(
+                "RG205",
+                f"'{name}' is {_DIMENSION_WORDS[dimension]}, but '{q.unit}' is "
+                f"{_DIMENSION_WORDS[unit_dim].split(' (')[0]}",
+                q.unit_span or q.span,
+                f"use {_DIMENSION_WORDS[dimension].split('(')[1].rstrip(')')}",
+            )
+        )
+    return float(to_si(value))
+
+
+def _default_unit(dimension: Dimension | None) -> str:
+    return {"length": "m", "angle": "deg", "linear_density": "kg/m", "torque": "N*m"}.get(
+        dimension or "", ""
+    )
+
+
+def _example(dimension: Dimension | None) -> str | None:
+    return f"e.g. `0.1 {_default_unit(dimension)}`" if dimension else None
+
+
+def _vector(v: ast.Value, name: str, n: int, dimension: Dimension | None) -> tuple[float, ...]:
+    if not isinstance(v, ast.Vector) or len(v.items) != n:
+        got = f"{len(v.items)} components" if isinstance(v, ast.Vector) else "a single value"
+        raise _Bad(
+            _err("RG203", f"'{name}' takes a vector of {n} numbers, got {got}", v.span, None)
+        )
+    return tuple(_number(q, name, dimension) for q in v.items)
+
+
+def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
+    if spec.kind == "number":
+        value = _number(v, name, spec.dimension)
+        if spec.positive and value <= 0.0:
+            raise _Bad(_err("RG214", f"'{name}' must be positive, got {value:g}", v.span))
+        if spec.minimum is not None and value < spec.minimum:
+            raise _Bad(_err("RG214", f"'{name}' cannot be negative, got {value:g}", v.span))
+        return value
+    if spec.kind == "enum":
+        if not isinstance(v, ast.Word) or v.text not in spec.choices:
+            got = v.text if isinstance(v, ast.Word) else None
+            hint = did_you_mean(got, spec.choices) if got else None
+            raise _Bad(
+                _err(
+                    "RG203",
+                    f"'{name}' is one of {', '.join(spec.choices)}"
+                    + (f"; got '{got}'" if got else ""),
+                    v.span,
+                    hint,
+                )
+            )
+        return v.text
+    if spec.kind == "bool":
+        if not isinstance(v, ast.Boolean):
+            raise _Bad(_err("RG203", f"'{name}' is true or false", v.span))
+        return v.value
+    if spec.kind == "vec3":
+        vec = _vector(v, name, 3, None)
+        if not any(vec):
+            raise _Bad(_err("RG214", f"'{name}' cannot be the zero vector", v.span))
+        return vec
+    if spec.kind == "color":
+        vec = _vector(v, name, 3, None)
+        if any(c < 0.0 or c > 1.0 for c in vec):
+            raise _Bad(_err("RG214", f"'{name}' components lie between 0 and 1", v.span))
+        return vec
+    if spec.kind == "angle_pair":
+        lo, hi = _vector(v, name, 2, "angle")
+        if lo > hi:
+            raise _Bad(_err("RG214", f"'{name}': the lower limit exceeds the upper", v.span))
+        return (lo, hi)
+    # rotation
+    if not isinstance(v, ast.Rotation):
+        raise _Bad(
+            _err(
+                "RG203",
+                f"'{name}' is written `ANGLE about [x, y, z]`",
+                v.span,
+                "e.g. `rotation: 90 deg about [0, 1, 0]`",
+            )
+        )
+    angle = _number(v.angle, name, "angle")
+    axis = _vector(v.axis, name, 3, None)
+    if not any(axis):
+        raise _Bad(_err("RG214", f"'{name}': the rotation axis cannot be zero", v.axis.span))
+    if angle == 0.0:
+        return {"rotation_axis": (0.0, 0.0, 1.0), "rotation_angle": 0.0}
+    return {"rotation_axis": axis, "rotation_angle": angle}
+
+
+def convert(
+    attrs: ast.AttrBlock,
+    schema: dict[str, AttrSpec],
+    diags: list[Diagnostic],
+    *,
+    what: str,
+    extra: dict[str, AttrSpec] | None = None,
+) -> dict[str, Any]:
+    """Checked SI field values of ``attrs`` (fields of the record, plus any ``extra`` ones).
+
+    Problems are appended to ``diags``; bad attributes are left out of the result.
+    ``what`` names the thing being described in messages (``"link 'body_segment'"``).
+    """
+    extra = extra or {}
+    out: dict[str, Any] = {}
+    seen: dict[str, Span | None] = {}
+    for attr in attrs.attrs:
+        key = attr.key.text
+        if key in seen:
+            diags.append(
+                _err(
+                    "RG208",
+                    f"attribute '{key}' is given twice in {what}",
+                    attr.key.span,
+                    f"first given at {seen[key]}" if seen[key] else None,
+                )
+            )
+            continue
+        seen[key] = attr.key.span
+        spec = schema.get(key) or extra.get(key)
+        if spec is None:
+            known = [*schema, *extra]
+            hint = did_you_mean(key, known)
+            diags.append(
+                _err(
+                    "RG202",
+                    f"unknown attribute '{key}' for {what}",
+                    attr.key.span,
+                    hint or f"known attributes: {', '.join(known)}",
+                )
+            )
+            continue
+        try:
+            value = _convert(spec, key, attr.value)
+        except _Bad as bad:
+            diags.append(bad.diag)
+            continue
+        if isinstance(value, dict):
+            out.update(value)
+        else:
+            out[spec.field] = value
+    return out
