@@ -1,0 +1,89 @@
+"""``rgc inspect``: what robot a design file describes.
+
+Prints the link count, joints by type, degrees of freedom and, per link in BFS (= DOF) order,
+its parent, joint type, shape, length, radius and (normalised) mass, then the total mass.
+``--json`` prints the same as one JSON object. With ``--grammar`` the file's derivation is
+replayed against that grammar and must reproduce the stored design.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import click
+
+if TYPE_CHECKING:
+    from rgdsl.robot import Robot
+
+__all__ = ["inspect_cmd", "robot_report"]
+
+
+def robot_report(robot: Robot) -> dict:
+    """The report as plain data."""
+    return {
+        "links": len(robot.links),
+        "dof": robot.dof,
+        "joints": dict(sorted(Counter(link.joint_type for link in robot.links).items())),
+        "total_mass": robot.total_mass,
+        "per_link": [
+            {
+                "index": link.index,
+                "parent": link.parent,
+                "node": link.node,
+                "joint": link.joint_type,
+                "mirrored": link.mirrored,
+                "shape": link.shape,
+                "length": link.length,
+                "radius": link.radius,
+                "mass": link.mass,
+            }
+            for link in robot.links
+        ],
+    }
+
+
+@click.command("inspect")
+@click.argument("design", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+@click.option("--grammar", default=None, help="Replay against this grammar and check the design.")
+@click.option("--force", is_flag=True, help="With --grammar: accept a changed grammar hash.")
+def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -> None:
+    """Describe the robot of DESIGN (a design file written by `rgc derive -o`)."""
+    from rgdsl.derive.designfile import load_design
+    from rgdsl.robot import build_robot
+
+    g = None
+    if grammar is not None:
+        from rgdsl.cli.cmd_derive import load_grammar_arg
+
+        g = load_grammar_arg(grammar)
+    loaded = load_design(design, g, force=force)
+    report = robot_report(build_robot(loaded.graph))
+    report = {
+        "design": str(design),
+        "complete": loaded.complete,
+        "design_hash": loaded.design_hash,
+        **report,
+    }
+    if as_json:
+        click.echo(json.dumps(report, indent=1))
+        return
+    click.echo(
+        f"{design}: {'complete' if loaded.complete else 'PARTIAL'} design {loaded.design_hash[:16]}"
+    )
+    joints = ", ".join(f"{n} {t}" for t, n in report["joints"].items())
+    click.echo(f"{report['links']} links, {report['dof']} DOF; joints: {joints}")
+    click.echo(
+        f"{'link':>4} {'parent':>6} {'joint':<6} {'m':1} {'shape':<8} {'length':>7} "
+        f"{'radius':>7} {'mass':>7}"
+    )
+    for row in report["per_link"]:
+        click.echo(
+            f"{row['index']:>4} {row['parent']:>6} {row['joint']:<6} "
+            f"{'M' if row['mirrored'] else ' '} {row['shape']:<8} {row['length']:>7.3f} "
+            f"{row['radius']:>7.3f} {row['mass']:>7.4f}"
+        )
+    click.echo(f"total mass {report['total_mass']:.4f} kg")
