@@ -149,9 +149,17 @@ def _check_ident(name: str, what: str) -> str:
 
 @dataclass(frozen=True)
 class _TypeKey:
+    """What makes a printed component type: its terminal attributes, plus the author's name.
+
+    ``declared`` is the label's ``type_name`` when the grammar declares that type with exactly
+    these attributes (a grammar compiled from ``.rg``), so two identically-valued types the
+    author named apart stay apart; otherwise ``None``, and equal attributes share one type.
+    """
+
     kind: str  # "link" or "joint"
     symbol: str
     attrs: LinkAttrs | JointAttrs
+    declared: str | None = None
 
 
 class _Printer:
@@ -164,6 +172,9 @@ class _Printer:
             for kind in ("node", "edge")
         }
         self.declared = {s.name for s in grammar.symbols}
+        self.declared_types = {t.name: t for t in grammar.types}
+        # declared type names are reserved up front, so a synthesised name never takes one
+        self.taken |= set(self.declared_types)
         self._name_types()
 
     # component types -------------------------------------------------------------------------
@@ -177,17 +188,22 @@ class _Printer:
         self.taken.add(name)
         return name
 
-    def _add_type(self, key: _TypeKey, preferred: str | None, fallback: str) -> None:
+    def _key(self, kind: str, label: NodeLabel | EdgeLabel) -> _TypeKey:
+        attrs = label.link if isinstance(label, NodeLabel) else label.joint
+        assert attrs is not None and label.symbol is not None
+        declared = self.declared_types.get(label.type_name or "")
+        name = None
+        if declared is not None and (declared.symbol, declared.attrs) == (label.symbol, attrs):
+            name = declared.name
+        return _TypeKey(kind, label.symbol, attrs, name)
+
+    def _add_type(self, key: _TypeKey, fallback: str) -> None:
         if key in self.types:
             return
-        existing = {t.name: t for t in self.g.types}
-        if preferred and preferred in existing and preferred not in self.types.values():
-            t = existing[preferred]
-            if t.attrs == key.attrs and t.symbol == key.symbol:
-                self.taken.add(preferred)
-                self.types[key] = preferred
-                return
-        self.types[key] = self._unique(fallback)
+        if key.declared is not None:
+            self.types[key] = key.declared
+        else:
+            self.types[key] = self._unique(fallback)
 
     def _name_types(self) -> None:
         for rule in self.g.rules:
@@ -203,9 +219,7 @@ class _Printer:
                     fallback = node.name
                 else:
                     fallback = f"{short}_{node.name}"
-                self._add_type(
-                    _TypeKey("link", label.symbol, label.link), label.type_name, fallback
-                )
+                self._add_type(self._key("link", label), fallback)
             for edge in rule.rhs_edges:
                 elabel = edge.label
                 if elabel is None or elabel.joint is None or elabel.symbol is None:
@@ -217,21 +231,19 @@ class _Printer:
                     fallback = f"{dst.name}_joint"
                 else:
                     fallback = f"{short}_joint"
-                self._add_type(
-                    _TypeKey("joint", elabel.symbol, elabel.joint), elabel.type_name, fallback
-                )
+                self._add_type(self._key("joint", elabel), fallback)
 
     def node_target(self, label: NodeLabel) -> str:
         if label.link is None:
             return _check_ident(label.symbol, "node symbol")
-        return self.types[_TypeKey("link", label.symbol, label.link)]
+        return self.types[self._key("link", label)]
 
     def edge_target(self, label: EdgeLabel) -> str | None:
         if label.symbol is None:
             return None
         if label.joint is None:
             return _check_ident(label.symbol, "edge symbol")
-        return self.types[_TypeKey("joint", label.symbol, label.joint)]
+        return self.types[self._key("joint", label)]
 
     # sections --------------------------------------------------------------------------------
     def header(self, comment: str | None) -> list[str]:

@@ -107,6 +107,13 @@ def test_apr30_symbols_are_labels_plus_terminal_link_and_joint(apr30):
     }
 
 
+def test_symbols_are_in_canonical_order(apr30):
+    assert [s.name for s in apr30.symbols] == [
+        "body", "head", "limb", "limb_link", "robot", "tail",
+        "body_joint", "limb_joint", "link", "joint",
+    ]  # fmt: skip
+
+
 def test_make_body_with_legs_terminalises_the_body_in_place(apr30):
     rule = apr30.rules[2]
     body = rule.rhs_nodes[0]
@@ -396,6 +403,13 @@ def test_kept_node_modified_without_required_label_warns():
     )
     assert grammar is not None
     assert [(d.code, d.severity) for d in diags] == [("RG162", Severity.WARNING)]
+
+
+def test_label_clashing_with_a_terminal_symbol_is_an_error():
+    _, errors = errors_of(
+        'digraph r { subgraph L { a [require_label="a"] } subgraph R { a [label="link"] } }'
+    )
+    assert [d.code for d in errors] == ["RG165"]
 
 
 def test_trailing_junk_is_an_error_not_ignored():

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
-from rgdsl.derive.grammar import Grammar, Symbol
+from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
 from rgdsl.derive.rule import (
     EdgeLabel,
     NodeLabel,
@@ -164,6 +164,25 @@ def test_identical_attributes_share_one_type():
     assert text.count("link a {") == 1
     assert "link b" not in text
     assert "rule make_b: seed => a" in text
+
+
+def test_declared_type_names_are_kept_even_for_equal_attributes():
+    grammar = Grammar(
+        "toy",
+        "seed",
+        40,
+        SYMBOLS,
+        (
+            node_rule("r1", NodeLabel("link", CAPSULE, type_name="mount")),
+            node_rule("r2", NodeLabel("link", CAPSULE, type_name="segment")),
+        ),
+        types=(
+            ComponentType("mount", "node", "link", CAPSULE),
+            ComponentType("segment", "node", "link", CAPSULE),
+        ),
+    )
+    text = grammar_to_rg(grammar)
+    assert "rule r1: seed => mount\nrule r2: seed => segment\n" in text
 
 
 def test_only_non_default_attributes_are_printed_with_units():
