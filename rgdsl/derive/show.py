@@ -8,6 +8,7 @@ original's node order), symbol and component type, and each edge's order key and
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 
 import networkx as nx
@@ -25,7 +26,7 @@ CREATED = 'color="darkgreen", fontcolor="darkgreen", style="bold"'
 
 
 def _q(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
 def _node_text(label: NodeLabel | None, symbol: str | None = None) -> str:
@@ -35,7 +36,7 @@ def _node_text(label: NodeLabel | None, symbol: str | None = None) -> str:
     if label.type_name:
         text += f" : {label.type_name}"
     if label.link is not None:
-        text += f"\\n{label.link.shape} {label.link.length:g} m"
+        text += f"\n{label.link.shape} {label.link.length:g} m"
     return text
 
 
@@ -44,7 +45,12 @@ def _edge_text(label: EdgeLabel | None, symbol: str | None = None) -> str:
         return symbol or ""
     text = label.type_name or label.symbol or ""
     if label.joint is not None:
-        text += f"\\n{label.joint.type}"
+        j = label.joint
+        text += f"\n{j.type}"
+        if j.type == "hinge":
+            text += " axis [" + " ".join(f"{a:g}" for a in j.axis) + "]"
+        if j.rotation_angle:
+            text += f"\nrot {math.degrees(j.rotation_angle):g} deg"
     if label.mirror:
         text += " (mirror)"
     return text
@@ -75,7 +81,7 @@ def rule_to_dot(rule: Rule) -> str:
         symbol = rule.lhs_nodes[n.lhs_index].symbol if n.lhs_index is not None else None
         text = n.name + ": " + _node_text(n.label, symbol)
         if n.overrides:
-            text += "\\n" + ", ".join(f"{k}={v}" for k, v in n.overrides)
+            text += "\n" + ", ".join(f"{k}={v}" for k, v in n.overrides)
         lines.append(f"    R{i} [label={_q(text)}, {style}];")
     for e in rule.rhs_edges:
         style = KEPT if e.label is None else CREATED
