@@ -32,9 +32,9 @@ ORIGINAL_FILES = (
     "grammar_jan21.dot",
 )
 
-SYMBOLS = (
-    Symbol("seed", "node", False),
+SYMBOLS = (  # in the compiler's canonical order
     Symbol("limb", "node", False),
+    Symbol("seed", "node", False),
     Symbol("limb_joint", "edge", False),
     Symbol("link", "node", True),
     Symbol("joint", "edge", True),
@@ -135,7 +135,7 @@ def test_comment_goes_under_the_pragma():
 
 def test_symbols_are_declared_in_grammar_order_by_kind():
     text = grammar_to_rg(grammar_of(node_rule("r", NodeLabel("limb"))))
-    assert "node seed, limb\nedge limb_joint\nterminal node link\nterminal edge joint\n" in text
+    assert "node limb, seed\nedge limb_joint\nterminal node link\nterminal edge joint\n" in text
 
 
 def test_node_refinement_prints_as_one_line_with_a_synthesised_type():
