@@ -78,6 +78,7 @@ files written for it may carry annotations; a likely typo gets a "did you mean" 
 
 from __future__ import annotations
 
+import bisect
 import difflib
 import itertools
 import math
@@ -140,38 +141,51 @@ class _Tok:
     end_col: int
 
 
-def _advance(line: int, col: int, text: str) -> tuple[int, int]:
-    n = text.count("\n")
-    if n:
-        return line + n, len(text) - text.rfind("\n")
-    return line, col + len(text)
+class _Lines:
+    """Offset → 1-based (line, column), by bisecting the offsets where lines start."""
+
+    def __init__(self, text: str) -> None:
+        self.starts = [0, *(m.end() for m in re.finditer("\n", text))]
+
+    def at(self, offset: int) -> tuple[int, int]:
+        i = bisect.bisect_right(self.starts, offset) - 1
+        return i + 1, offset - self.starts[i] + 1
 
 
 def _lex(text: str, path: str, diags: list[Diagnostic]) -> list[_Tok]:
     """Tokenise ``text``; unlexable characters become RG150/RG151 diagnostics and are skipped."""
     toks: list[_Tok] = []
-    pos, line, col = 0, 1, 1
-    while pos < len(text):
-        m = _TOKEN_RE.match(text, pos)
+    lines = _Lines(text)
+    pos, end = 0, len(text)
+    match = _TOKEN_RE.match
+    while pos < end:
+        m = match(text, pos)
         if m is None:
+            line, col = lines.at(pos)
             diags.append(
                 _diag("RG150", f"unexpected character {text[pos]!r}", Span(path, line, col))
             )
-            line, col = _advance(line, col, text[pos])
             pos += 1
             continue
-        kind, value = m.lastgroup, m.group()
-        end_line, end_col = _advance(line, col, value)
-        here = Span(path, line, col, end_line, end_col)
+        kind = m.lastgroup
+        pos = m.end()
+        if kind in ("ws", "lcomment", "bcomment"):
+            continue
+        value = m.group()
+        line, col = lines.at(m.start())
+        end_line, end_col = lines.at(pos)
         if kind == "bcomment_open":
+            here = Span(path, line, col, end_line, end_col)
             diags.append(_diag("RG150", "unterminated /* comment", here, "close it with */"))
             break
         if kind == "string_open":
+            here = Span(path, line, col, end_line, end_col)
             diags.append(
                 _diag("RG150", "unterminated string", here, 'close it with a double quote (")')
             )
             break
         if kind == "unsupported":
+            here = Span(path, line, col, end_line, end_col)
             what = {":": "ports", "<": "HTML strings", "+": "string concatenation"}[value]
             diags.append(
                 _diag("RG151", f"{what} ({value!r}) are not supported by RoboGrammar's DOT", here)
@@ -186,10 +200,9 @@ def _lex(text: str, path: str, diags: list[Diagnostic]) -> list[_Tok]:
             toks.append(_Tok("id", value, line, col, end_line, end_col))
         elif kind == "string":
             toks.append(_Tok("id", value[1:-1].replace('\\"', '"'), line, col, end_line, end_col))
-        elif kind in ("edgeop", "punct"):
+        else:  # edgeop, punct
             toks.append(_Tok(kind, value, line, col, end_line, end_col))
-        pos = m.end()
-        line, col = end_line, end_col
+    line, col = lines.at(end)
     toks.append(_Tok("eof", "", line, col, line, col))
     return toks
 
