@@ -317,3 +317,19 @@ def test_standard_rg_prints_back_to_an_equal_grammar():
     text = grammar_to_rg(standard)
     assert "rule make_body_without_legs: body => body_segment" in text  # keeps type names
     assert recompile(text) == standard
+
+
+@pytest.mark.parametrize("filename", ORIGINAL_FILES)
+def test_printed_source_is_already_in_rgc_fmt_canonical_form(filename):
+    lang = pytest.importorskip("rgdsl.lang")
+    if not hasattr(lang, "format_source"):
+        pytest.skip("the .rg formatter (rgdsl.lang.format_source) is not available yet")
+    text = grammar_to_rg(load_dot(original(filename)), comment="imported")
+    assert lang.format_source(text) == text
+
+
+@pytest.mark.parametrize("filename", ORIGINAL_FILES)
+def test_printed_source_compiles_without_warnings(filename):
+    text = grammar_to_rg(load_dot(original(filename)))
+    _, diagnostics = compile_source()(text, path="printed.rg")
+    assert [str(d) for d in diagnostics] == []
