@@ -146,6 +146,9 @@ def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
     spec.option.timestep = TIMESTEP
     spec.option.gravity = GRAVITY
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.visual.headlight.ambient = (0.35, 0.35, 0.35)
+    spec.visual.headlight.diffuse = (0.5, 0.5, 0.5)
+    spec.worldbody.add_light(name="sun", pos=(0.0, 0.0, 4.0), dir=(0.3, 0.2, -1.0), castshadow=False)
     groups, in_body, body_pose = link_poses(robot)
     bodies: dict[int, mujoco.MjsBody] = {}
     for link in robot.links:

@@ -31,9 +31,11 @@ def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
     boxes = [
         Box(b["name"], b["center"], b["half_extents"], b["color"] or color) for b in sections.get("box", [])
     ]
+    # Generated boxes are drawn a shade darker than the plain ones so they stand out.
+    shade = (color[0] * 0.8, color[1] * 0.8, color[2] * 0.8, color[3])
     for name, make in _GENERATORS.items():
         if name in sections:
-            boxes.extend(make(sections[name], seed, color))
+            boxes.extend(make(sections[name], seed, shade))
     return boxes
 
 

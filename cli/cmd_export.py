@@ -1,0 +1,44 @@
+"""``rgc export``: a design file → MJCF (robot at its start pose, on a terrain or alone).
+
+The XML loads in MuJoCo (``MjModel.from_xml_string``) and in dm_control (``mjcf``,
+``mujoco.Physics``). A design that collides with itself at its start pose is refused (exit 1)
+unless ``--allow-invalid``: the original never simulates such designs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+
+@click.command("export")
+@click.argument("design", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("--terrain", "terrain_name", default="flat", show_default=True,
+              help="Shipped terrain name (see `rgc terrains`) or a terrain .toml path.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write the MJCF here instead of stdout.")
+@click.option("--robot-only", is_flag=True, help="Emit the robot without terrain.")
+@click.option("--placement", type=click.Choice(["bullet", "tight"]), default="bullet", show_default=True,
+              help="Start-pose bounding box: the original's loose capsule AABB, or exact extents.")
+@click.option("--allow-invalid", is_flag=True, help="Export even if the design self-collides.")
+def export(design: Path, terrain_name: str, output: Path | None, robot_only: bool, placement: str,
+           allow_invalid: bool) -> None:
+    """Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF."""
+    from rgdsl.envs import load_robot
+    from rgdsl.mjcf.compile import check_design
+    from rgdsl.mjcf.emit import to_xml_string
+    from rgdsl.terrain import load_terrain
+
+    robot = load_robot(design)
+    terrain = None if robot_only else load_terrain(terrain_name)
+    if not allow_invalid:
+        invalid = check_design(robot)
+        if invalid is not None:
+            raise invalid
+    xml = to_xml_string(robot, terrain, placement=placement)  # type: ignore[arg-type]
+    if output is None:
+        click.echo(xml, nl=False)
+    else:
+        output.write_text(xml, encoding="utf-8")
+        click.echo(f"wrote {output} ({len(robot.links)} links, {robot.dof} actuators)", err=True)

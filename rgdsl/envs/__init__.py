@@ -1,0 +1,70 @@
+"""dm_control environments of rgdsl robots: ``make_env(robot_or_design, terrain, ...)``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from rgdsl.envs.env import RobotEnv
+from rgdsl.envs.reward import forward_reward
+
+if TYPE_CHECKING:
+    from rgdsl.mjcf.actuators import ActuatorConfig
+    from rgdsl.robot.model import Robot
+    from rgdsl.terrain.format import Terrain
+
+__all__ = ["RobotEnv", "forward_reward", "load_robot", "make_env"]
+
+
+def load_robot(robot_or_design: Any) -> Robot:
+    """A :class:`Robot` from a Robot, a design graph, or a design file path."""
+    from rgdsl.robot.model import Robot
+
+    if isinstance(robot_or_design, Robot):
+        return robot_or_design
+    from rgdsl.robot.build import build_robot
+
+    if isinstance(robot_or_design, str | Path):
+        from rgdsl.derive.designfile import load_design
+
+        design = load_design(robot_or_design, require_complete=True)
+        return build_robot(design.graph)
+    return build_robot(robot_or_design)
+
+
+def make_env(
+    robot_or_design: Any,
+    terrain: str | Path | Terrain = "flat",
+    *,
+    seed: int = 0,
+    control_interval: int = 16,
+    episode_steps: int = 128,
+    config: ActuatorConfig | None = None,
+    init_noise: float = 0.0,
+) -> RobotEnv:
+    """A dm_env environment: the robot at its start pose on ``terrain``.
+
+    Raises :class:`~rgdsl.mjcf.compile.InvalidDesign` when the design self-collides at its
+    start pose (the original never simulates such designs).
+    """
+    from dm_control import mujoco as dm_mujoco
+
+    from rgdsl.mjcf.actuators import ActuatorConfig
+    from rgdsl.mjcf.compile import check_design
+    from rgdsl.mjcf.emit import to_xml_string
+    from rgdsl.terrain import Terrain, load_terrain
+
+    robot = load_robot(robot_or_design)
+    config = config or ActuatorConfig()
+    invalid = check_design(robot, config=config)
+    if invalid is not None:
+        raise invalid
+    ground = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
+    physics = dm_mujoco.Physics.from_xml_string(to_xml_string(robot, ground, config=config))
+    return RobotEnv(
+        physics,
+        seed=seed,
+        control_interval=control_interval,
+        episode_steps=episode_steps,
+        init_noise=init_noise,
+    )
