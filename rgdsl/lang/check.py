@@ -1,0 +1,280 @@
+"""Static analyses of a compiled grammar: what can never happen, and what cannot build a robot.
+
+The grammar is treated like a context-free grammar over its nonterminal symbols (almost every
+RoboGrammar rule rewrites one nonterminal node or edge, plus context), in the style of Bison's
+``reduce.c``. Terms:
+
+productive
+    A nonterminal is productive when some rule that requires it on its left-hand side is
+    productive; a rule is productive when every nonterminal it leaves in the graph (created or
+    retyped labels, kept nodes and preserved edges still carrying a required symbol, anonymous
+    connectors) is productive. Terminals are productive. Least fixpoint. Anonymous connector
+    edges count as one pseudo-symbol, consumed by rules that delete an edge pattern without a
+    symbol (``end_limb``).
+reachable
+    From the start symbol: a rule is reachable when every symbol its left-hand side requires is
+    reachable; what it produces then becomes reachable. Least fixpoint.
+
+Findings (codes in ``docs/diagnostics.md``): RG320 unproductive nonterminal, RG321 unreachable
+symbol, RG322 unreachable rule, RG323 rule that can never match, RG324 duplicate rule,
+RG325 unused symbol, RG326 unused type — all warnings — and the tree-building errors RG327
+(a node gets edges from two different parents) and RG329 (a rule creates a directed cycle),
+plus the warning RG328 (an edge into a kept node whose own parent edge the rule does not
+consume).
+
+The robot builder unfolds the design graph into a kinematic tree; it needs every node's
+incoming edges to come from one parent (parallel edges, like a mirrored pair, are fine).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from rgdsl.derive.grammar import Grammar
+from rgdsl.derive.rule import Rule
+from rgdsl.diag import Diagnostic, Severity, Span
+
+__all__ = ["CONNECTOR", "analyse", "consumed", "produced", "required"]
+
+#: Pseudo-symbol for anonymous connector edges (``EdgeLabel(None)``).
+CONNECTOR = "<connector>"
+
+
+def _warn(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
+    return Diagnostic(code, Severity.WARNING, message, span, help=help)
+
+
+def _error(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
+    return Diagnostic(code, Severity.ERROR, message, span, help=help)
+
+
+def required(rule: Rule) -> set[str]:
+    """Symbols the left-hand side requires (nodes and edges with a symbol)."""
+    out = {n.symbol for n in rule.lhs_nodes if n.symbol is not None}
+    out |= {e.symbol for e in rule.lhs_edges if e.symbol is not None}
+    return out
+
+
+def consumed(rule: Rule) -> set[str]:
+    """Symbols the rule can remove: required ones, plus connectors for symbol-less deletions."""
+    out = required(rule)
+    if any(e.symbol is None and e.name is None for e in rule.lhs_edges):
+        out.add(CONNECTOR)
+    return out
+
+
+def produced(rule: Rule) -> set[str]:
+    """Symbols present in the graph after the rule, among those it touches."""
+    out: set[str] = set()
+    for n in rule.rhs_nodes:
+        if n.label is not None:
+            out.add(n.label.symbol)
+        elif n.lhs_index is not None:
+            sym = rule.lhs_nodes[n.lhs_index].symbol
+            if sym is not None:
+                out.add(sym)
+    names = {e.name: e for e in rule.lhs_edges if e.name is not None}
+    for e in rule.rhs_edges:
+        if e.label is not None:
+            out.add(e.label.symbol if e.label.symbol is not None else CONNECTOR)
+        elif e.name in names and names[e.name].symbol is not None:
+            out.add(names[e.name].symbol)  # type: ignore[arg-type]
+    return out
+
+
+def _productive(grammar: Grammar) -> set[str]:
+    terminals = {s.name for s in grammar.symbols if s.terminal}
+    good = set(terminals)
+    changed = True
+    while changed:
+        changed = False
+        for rule in grammar.rules:
+            if produced(rule) <= good:
+                new = consumed(rule) - good
+                if new:
+                    good |= new
+                    changed = True
+    return good
+
+
+def _reachable(grammar: Grammar) -> tuple[set[str], set[int]]:
+    symbols = {grammar.start}
+    rules: set[int] = set()
+    changed = True
+    while changed:
+        changed = False
+        for i, rule in enumerate(grammar.rules):
+            if i not in rules and required(rule) <= symbols:
+                rules.add(i)
+                new = produced(rule) - symbols
+                symbols |= new
+                changed = True
+    return symbols, rules
+
+
+def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
+    """RG327/RG328/RG329: can the rule's result still unfold into a tree?"""
+    parents: dict[int, set[int]] = {}
+    for e in rule.rhs_edges:
+        parents.setdefault(e.target, set()).add(e.source)
+    for target, sources in parents.items():
+        if len(sources) > 1:
+            node = rule.rhs_nodes[target]
+            names = ", ".join(sorted(rule.rhs_nodes[s].name for s in sources))
+            out.append(
+                _error(
+                    "RG327",
+                    f"rule '{rule.name}': node '{node.name}' gets edges from several parents "
+                    f"({names}); a robot is a tree, so every link has one parent",
+                    node.span or rule.span,
+                    "connect the node to one parent (parallel edges from it, such as a "
+                    "mirrored pair, are fine)",
+                )
+            )
+    lhs_in = {e.target for e in rule.lhs_edges}
+    for e in rule.rhs_edges:
+        node = rule.rhs_nodes[e.target]
+        if node.lhs_index is not None and node.lhs_index not in lhs_in and e.label is not None:
+            out.append(
+                _warn(
+                    "RG328",
+                    f"rule '{rule.name}': the new edge {rule.rhs_nodes[e.source].name} -> "
+                    f"{node.name} goes into a kept node whose own parent edge the rule does not "
+                    "match, so the node may end up with two parents",
+                    e.span or rule.span,
+                    f"match its parent edge on the left (`p -> {node.name}`) and move or "
+                    "delete it",
+                )
+            )
+    # directed cycle among the right-hand edges
+    succ: dict[int, set[int]] = {}
+    for e in rule.rhs_edges:
+        succ.setdefault(e.source, set()).add(e.target)
+    state: dict[int, int] = {}
+
+    def visit(v: int) -> bool:
+        state[v] = 1
+        for w in succ.get(v, ()):
+            if state.get(w) == 1 or (w not in state and visit(w)):
+                return True
+        state[v] = 2
+        return False
+
+    for v in list(succ):
+        if v not in state and visit(v):
+            out.append(
+                _error(
+                    "RG329",
+                    f"rule '{rule.name}': the right-hand edges form a directed cycle; "
+                    "a design must unfold into a tree",
+                    rule.span,
+                    "remove an edge of the cycle",
+                )
+            )
+            break
+
+
+def analyse(
+    grammar: Grammar,
+    *,
+    used_symbols: set[str] | None = None,
+    used_types: set[str] | None = None,
+    type_spans: dict[str, Span | None] | None = None,
+) -> list[Diagnostic]:
+    """Warnings (and tree-building errors) about ``grammar``, in source order per analysis."""
+    out: list[Diagnostic] = []
+    for rule in grammar.rules:
+        _tree_checks(rule, out)
+    nonterminals = {s.name for s in grammar.symbols if not s.terminal}
+    spans = {s.name: s.span for s in grammar.symbols}
+    mentioned: set[str] = {grammar.start}
+    for rule in grammar.rules:
+        mentioned |= required(rule) | produced(rule)
+    if used_symbols is not None:
+        mentioned |= used_symbols
+
+    for s in grammar.symbols:
+        if s.name not in mentioned:
+            out.append(
+                _warn(
+                    "RG325",
+                    f"symbol '{s.name}' is declared but never used",
+                    s.span,
+                    "remove it, or use it in a rule",
+                )
+            )
+    if used_types is not None:
+        for t in grammar.types:
+            if t.name not in used_types:
+                span = (type_spans or {}).get(t.name, t.span)
+                out.append(
+                    _warn("RG326", f"type '{t.name}' is declared but never used", span, None)
+                )
+
+    good = _productive(grammar)
+    for s in grammar.symbols:
+        if s.name in nonterminals and s.name in mentioned and s.name not in good:
+            start = " (the start symbol: no complete design can be derived)"
+            out.append(
+                _warn(
+                    "RG320",
+                    f"nonterminal '{s.name}' is unproductive: no sequence of rules can "
+                    f"turn it into terminals{start if s.name == grammar.start else ''}",
+                    spans.get(s.name),
+                    f"add a rule that rewrites '{s.name}' into terminal or productive symbols",
+                )
+            )
+
+    everywhere: set[str] = {grammar.start}
+    for rule in grammar.rules:
+        everywhere |= produced(rule)
+    reach_symbols, reach_rules = _reachable(grammar)
+    for i, rule in enumerate(grammar.rules):
+        missing = sorted(required(rule) - everywhere)
+        if missing:
+            out.append(
+                _warn(
+                    "RG323",
+                    f"rule '{rule.name}' can never match: no rule produces "
+                    + ", ".join(f"'{m}'" for m in missing),
+                    rule.span,
+                    "produce the symbol in some rule's right-hand side, or remove the rule",
+                )
+            )
+        elif i not in reach_rules:
+            out.append(
+                _warn(
+                    "RG322",
+                    f"rule '{rule.name}' is unreachable from the start symbol "
+                    f"'{grammar.start}'",
+                    rule.span,
+                    None,
+                )
+            )
+    for s in grammar.symbols:
+        if s.name in mentioned and s.name not in reach_symbols and not s.terminal:
+            out.append(
+                _warn(
+                    "RG321",
+                    f"symbol '{s.name}' is unreachable from the start symbol '{grammar.start}'",
+                    s.span,
+                    None,
+                )
+            )
+
+    seen: dict[Rule, Rule] = {}
+    for rule in grammar.rules:
+        key = replace(rule, name="")
+        if key in seen:
+            first = seen[key]
+            out.append(
+                _warn(
+                    "RG324",
+                    f"rule '{rule.name}' is identical to rule '{first.name}'",
+                    rule.span,
+                    f"remove one of them (the first is at {first.span})" if first.span else None,
+                )
+            )
+        else:
+            seen[key] = rule
+    return out
