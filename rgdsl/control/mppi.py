@@ -239,7 +239,13 @@ def _episode(
         valid=not reason,
         reason=reason,
         sim_steps=pool.steps + done * config.interval,
-        timings={**mppi.timings, "main": main_s, "score": score_s, "total": total},
+        timings={
+            **mppi.timings,
+            "sim": float(getattr(pool, "sim_seconds", 0.0)),
+            "main": main_s,
+            "score": score_s,
+            "total": total,
+        },
         diverged_samples=mppi.diverged,
         control_interval=config.interval,
     )

@@ -53,7 +53,9 @@ class ControlResult:
     sim_steps : int
         Sim steps taken, rollouts included.
     timings : dict of str to float
-        Seconds spent in each phase (``sample``, ``rollout``, ``score``, ``main``, ``total``).
+        Seconds spent in each phase: ``sample`` (drawing sequences), ``rollout`` (batched
+        rollouts and their scoring), ``sim`` (of that, inside MuJoCo's C rollout call),
+        ``main`` (the main sim), ``score`` (its rewards) and ``total``.
     diverged_samples : int
         Rollouts that diverged and got weight 0.
     control_interval : int

@@ -15,6 +15,7 @@ per step (MuJoCo resets or freezes a diverged rollout) or the root moves faster 
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -98,6 +99,8 @@ class SampleRollouts:
         self._buffers: dict[int, tuple[np.ndarray, ...]] = {}
         self.nstep = config.horizon * config.interval
         self.steps = 0
+        #: seconds spent inside MuJoCo's rollout call (the floor the rest is overhead on)
+        self.sim_seconds = 0.0
 
     def close(self) -> None:
         """Stop the thread pool (also done by the context manager)."""
@@ -151,6 +154,7 @@ class SampleRollouts:
         control.reshape(nsample, horizon, self.config.interval, nu)[:] = sequences.transpose(
             0, 2, 1
         )[:, :, None, :]
+        t0 = time.perf_counter()
         self._pool.rollout(
             [self.model] * nsample,
             self._datas,
@@ -162,6 +166,7 @@ class SampleRollouts:
             state=state,
             sensordata=sensordata,
         )
+        self.sim_seconds += time.perf_counter() - t0
         self.steps += nsample * self.nstep
         return state
 
