@@ -3,7 +3,8 @@
 The DOT file is imported (every problem reported as ``file:line:col: error[RGxxx]: ...``) and
 the compiled grammar printed back as canonical ``.rg`` text, to stdout or to ``-o OUT.rg``.
 Warnings (an ignored attribute, a rule whose semantics may differ) go to stderr and do not
-change the exit code; any error exits 1 and writes nothing.
+change the exit code; any error exits 1 and writes nothing. The printed text is compiled
+again and must give the imported grammar back before anything is written.
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ from pathlib import Path
 
 import click
 
-from rgdsl.lang import dot_import
+from rgdsl.derive.grammar import Grammar
+from rgdsl.diag import GrammarError
+from rgdsl.lang import compile_source, dot_import
 from rgdsl.lang.unparse import grammar_to_rg
 
 
@@ -50,11 +53,28 @@ def import_dot_cmd(
         grammar,
         comment=f"Imported from {dot_file.name} (original RoboGrammar DOT) by rgc import-dot.",
     )
+    _verify(source, grammar, dot_file)
     if output is None:
         click.echo(source, nl=False)
     else:
         output.write_text(source, encoding="utf-8")
         click.echo(f"wrote {output} ({len(grammar.rules)} rules)", err=True)
+
+
+def _verify(source: str, grammar: Grammar, dot_file: Path) -> None:
+    """Refuse to emit text that would not compile back to the imported grammar.
+
+    This guards against a printer bug silently changing a grammar (the same safety net
+    ``rgc fmt`` has); it costs one compile of a few kilobytes.
+    """
+    again, diagnostics = compile_source(source, path=f"{dot_file.stem}.rg")
+    if again != grammar:
+        for diagnostic in diagnostics:
+            click.echo(str(diagnostic), err=True)
+        raise GrammarError(
+            f"{dot_file}: internal error: the printed .rg source does not compile back to the "
+            "imported grammar; nothing written. Please report this with the DOT file."
+        )
 
 
 #: The name cli/main.py's COMMANDS table looks up.

@@ -53,7 +53,7 @@ RG152   error     the file holds no digraph
 RG153   error     two digraphs (rules) have the same name
 RG154   error     a digraph has no name (a rule needs one)
 RG155   error     a digraph lacks subgraph ``L`` or ``R``
-RG156   error     a node belongs to neither ``L`` nor ``R``
+RG156   error     a node or an edge belongs to neither ``L`` nor ``R``
 RG157   error     an edge belongs to both ``L`` and ``R``
 RG158   error     an edge ``id`` is used twice within ``L`` or within ``R``
 RG159   warning   unknown attribute key (the original ignores it; so does the import)
@@ -70,6 +70,7 @@ RG163   warning   an attribute is accepted but has no effect (label on a termina
 RG164   error     no start symbol can be found (or the given one is not a node label)
 RG165   error     a label clashes with another symbol (``link``/``joint``, or an edge
                   label that is also a node label)
+RG166   warning   an edge ``id`` in ``L`` (or ``R``) has no partner on the other side
 ======  ========  =================================================================
 
 Unknown keys are a warning, not an error, because the original accepts (and ignores) them and
@@ -802,6 +803,15 @@ class _Builder:
                     "write it once in L and once in R, paired with the same id",
                 )
                 ok = False
+            elif not ({"L", "R"} & edge.subgraphs):
+                self.error(
+                    "RG156",
+                    f"rule {name!r}: edge {edge.tail!r} -> {edge.head!r} is in neither L nor R "
+                    "(the original would silently drop it)",
+                    edge.span,
+                    "move it inside `subgraph L` or `subgraph R`",
+                )
+                ok = False
         l_edges = [e for e in g.edges if "L" in e.subgraphs and "R" not in e.subgraphs]
         r_edges = [e for e in g.edges if "R" in e.subgraphs and "L" not in e.subgraphs]
         for side, edges in (("L", l_edges), ("R", r_edges)):
@@ -890,6 +900,19 @@ class _Builder:
             rhs_nodes.append(RhsNode(n.name, None, label, span=n.span))
 
         l_ids = {_get(e.attrs, "id", "") for e in l_edges} - {""}
+        r_ids = {_get(e.attrs, "id", "") for e in r_edges} - {""}
+        for side, edges, other in (("L", l_edges, r_ids), ("R", r_edges, l_ids)):
+            for e in edges:
+                eid = _get(e.attrs, "id", "")
+                if eid and eid not in other:
+                    effect = "deleted" if side == "L" else "created, not preserved"
+                    self.warn(
+                        "RG166",
+                        f"rule {name!r}: edge id {eid!r} in {side} has no partner in "
+                        f"{'R' if side == 'L' else 'L'}, so the edge is {effect}",
+                        e.attrs["id"].span,
+                        "give the L edge and the R edge the same id to preserve the host edges",
+                    )
         rhs_edges: list[RhsEdge] = []
         for e in r_edges:
             eid = _get(e.attrs, "id", "") or None
@@ -930,8 +953,12 @@ def _start_symbol(rules: list[Rule]) -> str | None:
 
 
 def _default_name(path: str) -> str:
-    stem = Path(path).stem
-    return stem if stem and not path.startswith("<") else "imported"
+    """The file stem as a ``.rg`` identifier (``my-robots.dot`` gives ``my_robots``)."""
+    stem = Path(path).stem if not path.startswith("<") else ""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", stem)
+    if not name:
+        return "imported"
+    return name if re.match(r"[A-Za-z_]", name) else f"g_{name}"
 
 
 def import_dot(

@@ -375,6 +375,29 @@ def test_edge_in_both_subgraphs_is_an_error():
     assert "RG157" in [d.code for d in errors]
 
 
+def test_edge_in_neither_subgraph_is_an_error():
+    _, errors = errors_of(
+        'digraph r { subgraph L { a [require_label="a"] } subgraph R { a [label="a"] } a -> a }'
+    )
+    assert [d.code for d in errors] == ["RG156"]
+    assert "edge" in errors[0].message
+
+
+def test_unpaired_edge_id_warns_that_the_edge_is_not_preserved():
+    grammar, diags = import_dot(
+        'digraph r { subgraph L { t [require_label="t"]; p -> t [id="old"] } '
+        'subgraph R { t [label="t"]; p } }'
+    )
+    assert grammar is not None
+    assert [(d.code, d.severity) for d in diags] == [("RG166", Severity.WARNING)]
+
+
+def test_default_name_is_the_stem_made_an_identifier(tmp_path):
+    path = tmp_path / "my-robots.dot"
+    path.write_text(SEED)
+    assert load_dot(path).name == "my_robots"
+
+
 def test_duplicate_edge_id_within_one_side_is_an_error():
     _, errors = errors_of(
         'digraph r { subgraph L { t [require_label="t"]; p -> t [id="e"]; q -> t [id="e"] } '
