@@ -1,0 +1,123 @@
+"""Per-link GNN input features, exactly the original's ``Preprocessor`` (original-semantics §6.7).
+
+One GNN node per *link* of the unfolded robot (mirrored copies are separate nodes); each node
+covers the link and its parent joint. Row layout (width ``34 + len(labels)``, 41 for the
+standard grammar)::
+
+    0-3    one-hot joint type: none, free, hinge, fixed (the root is free)
+    4      joint offset
+    5-8    joint rotation quaternion (w, x, y, z), after mirroring
+    9-11   joint axis, after mirroring
+    12-14  one-hot shape: none, capsule, cylinder
+    15-21  length, radius, density (normalised), friction, kp, kd, torque
+    22-23  one-hot control mode: position, velocity
+    24-26  world position
+    27-30  world rotation quaternion (w, x, y, z)
+    31-33  world joint axis
+    34-    one-hot of the link's label over the grammar's pattern labels ('' = terminal)
+
+The world pose is the original's feature pose, not the simulator's: the base sits at the
+origin with identity rotation, a child's position is the parent's plus the parent rotation
+applied to ``(L_parent * offset, 0, 0)``, and its rotation is ``parent * conj(joint_rot)``.
+
+numpy only (no torch), so the design space can compute features without importing torch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = ["CONTROL_MODES", "FEATURE_BASE_WIDTH", "JOINT_TYPES", "SHAPES", "robot_features"]
+
+JOINT_TYPES = ("none", "free", "hinge", "fixed")
+SHAPES = ("none", "capsule", "cylinder")
+CONTROL_MODES = ("position", "velocity")
+#: columns before the label one-hot
+FEATURE_BASE_WIDTH = 34
+
+
+def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of quaternions (w, x, y, z)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ]
+    )
+
+
+def quat_conj(q: np.ndarray) -> np.ndarray:
+    return np.array([q[0], -q[1], -q[2], -q[3]])
+
+
+def quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate vector ``v`` by unit quaternion ``q``."""
+    p = np.array([0.0, *v])
+    return quat_mul(quat_mul(q, p), quat_conj(q))[1:]
+
+
+def _one_hot(value: str, choices: Sequence[str], what: str) -> list[float]:
+    if value not in choices:
+        raise ValueError(f"unknown {what} {value!r} for GNN features; expected one of {choices}")
+    return [1.0 if value == c else 0.0 for c in choices]
+
+
+def robot_features(robot: Any, labels: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Features and adjacency of a (partial) robot.
+
+    Parameters
+    ----------
+    robot
+        A :class:`~rgdsl.robot.model.Robot` (links in BFS order, parents before children).
+    labels
+        The grammar's :attr:`~rgdsl.derive.grammar.Grammar.pattern_labels`.
+
+    Returns
+    -------
+    x : ndarray, shape (nlink, 34 + len(labels))
+    adj : ndarray, shape (nlink, nlink)
+        Symmetric 0/1 parent-child matrix, no self-loops (the GNN adds them where needed).
+    """
+    links = robot.links
+    n = len(links)
+    x = np.zeros((n, FEATURE_BASE_WIDTH + len(labels)))
+    adj = np.zeros((n, n))
+    pos = np.zeros((n, 3))
+    rot = np.tile(np.array([1.0, 0.0, 0.0, 0.0]), (n, 1))
+    for i, link in enumerate(links):
+        joint_rot = np.asarray(link.joint_rotation, dtype=float)
+        if link.parent >= 0:
+            parent = links[link.parent]
+            offset = np.array([parent.length * link.joint_offset, 0.0, 0.0])
+            pos[i] = pos[link.parent] + quat_rotate(rot[link.parent], offset)
+            rot[i] = quat_mul(rot[link.parent], quat_conj(joint_rot))
+            adj[i, link.parent] = adj[link.parent, i] = 1.0
+        axis = np.asarray(link.joint_axis, dtype=float)
+        label = link.label if link.label in labels else ""
+        x[i] = [
+            *_one_hot(link.joint_type, JOINT_TYPES, "joint type"),
+            link.joint_offset,
+            *joint_rot,
+            *axis,
+            *_one_hot(link.shape, SHAPES, "shape"),
+            link.length,
+            link.radius,
+            link.density,
+            link.friction,
+            link.joint_kp,
+            link.joint_kd,
+            link.joint_torque,
+            *_one_hot(link.joint_control, CONTROL_MODES, "control mode"),
+            *pos[i],
+            *rot[i],
+            *quat_rotate(rot[i], axis),
+            *_one_hot(label, tuple(labels), "label"),
+        ]
+    return x, adj

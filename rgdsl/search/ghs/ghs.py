@@ -1,0 +1,247 @@
+"""Graph Heuristic Search: the paper's Algorithm 2 as the original code runs it (§6.5).
+
+One iteration ``i`` of ``N`` (``num_iterations``):
+
+1. ``ε(i) = ε1 + (ε0 − ε1)·exp(−(i/N)/decay)``, and ``ε_sample(i)`` likewise. With probability
+   ``ε_sample`` draw one candidate, otherwise ``K = num_samples`` (the code's form of the
+   paper's second ε-greedy step).
+2. Each candidate is derived from the initial graph: at every step, with probability ε a uniform
+   random applicable rule, otherwise ``argmax_a V(P(s, a))`` over all next states, evaluated in
+   ONE padded batch. A walk that ends incomplete (no action, depth limit) is regenerated.
+3. Keep the candidate with the highest predicted ``V`` (one batch) and propose it.
+4. The outcome's reward, or ``invalid_reward`` (−2) for an invalid design, updates
+   ``V̂[key(s)] = max(V̂[key(s)], r)`` for every state of the candidate's derivation, initial
+   graph to final design; unseen states join the FIFO states pool.
+5. ``opt_iter`` Adam steps, each on ``min(|pool|, batch_size)`` pool states drawn without
+   replacement, minimising the MSE between ``V(s)`` and ``V̂[key(s)]``.
+
+Differences from the original, on purpose: states are keyed by the *exact* design hash (the
+original's hash merges some different designs, §6.4), and a design the evaluator rejects
+(self-collision) is scored −2 by step 4 rather than regenerated before evaluation (the evaluator
+sits outside search). Numerics are float64 by default, like the original
+(``torch.set_default_dtype(float64)``); ``dtype="float32"`` is about twice as fast. torch uses
+``num_threads`` threads (the original: 1), which also keeps runs reproducible.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict, deque
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+
+from rgdsl.diag import ConfigError
+from rgdsl.search.base import Outcome, Proposal, SearchBackend
+from rgdsl.search.ghs.gnn import ValueNet, pad_batch
+from rgdsl.search.space import DesignState, replay
+from rgdsl.store import TrainingRecord
+
+__all__ = ["GHSConfig", "GHSSearch", "epsilon_schedule"]
+
+
+@dataclass(frozen=True)
+class GHSConfig:
+    """Hyperparameters, defaulting to the paper's Table 1 and the code's argument list."""
+
+    num_iterations: int = 2000
+    eps_start: float = 1.0
+    eps_end: float = 0.1
+    eps_decay: float = 0.3
+    eps_sample_start: float = 1.0
+    eps_sample_end: float = 0.1
+    eps_sample_decay: float = 0.3
+    num_samples: int = 16
+    opt_iter: int = 25
+    batch_size: int = 32
+    lr: float = 1e-4
+    states_pool_capacity: int = 10_000_000
+    max_nodes: int = 80
+    invalid_reward: float = -2.0
+    max_candidate_tries: int = 1000
+    dtype: str = "float64"
+    num_threads: int = 1
+    feature_cache: int = 50_000
+
+
+def epsilon_schedule(i: int, n: int, start: float, end: float, decay: float) -> float:
+    """``end + (start − end)·exp(−(i/n)/decay)``.
+
+    Examples
+    --------
+    >>> round(epsilon_schedule(0, 2000, 1.0, 0.1, 0.3), 6)
+    1.0
+    >>> round(epsilon_schedule(600, 2000, 1.0, 0.1, 0.3), 6)  # i/N = decay: 0.1 + 0.9/e
+    0.43109
+    """
+    return end + (start - end) * math.exp(-(i / n) / decay)
+
+
+class GHSSearch(SearchBackend):
+    """Graph Heuristic Search with the original's DiffPool value network (module docstring)."""
+
+    name = "ghs"
+    Config = GHSConfig
+    default_checkpoint_every = 10
+
+    def __init__(self, space: Any, config: GHSConfig | None = None, *, seed: int = 0):
+        super().__init__(space, config, seed=seed)
+        cfg = self.config
+        if cfg.dtype not in ("float32", "float64"):
+            raise ConfigError(f"GHS dtype must be 'float32' or 'float64', not {cfg.dtype!r}")
+        self.dtype = getattr(torch, cfg.dtype)
+        torch.set_num_threads(cfg.num_threads)
+        with torch.random.fork_rng():
+            torch.manual_seed(seed)
+            self.model = ValueNet(space.feature_width, max_nodes=cfg.max_nodes).to(self.dtype)
+        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
+        self.vhat: dict[str, float] = {}
+        self.pool: deque[tuple[str, tuple[int, ...]]] = deque(maxlen=cfg.states_pool_capacity)
+        self._features: OrderedDict[str, tuple[torch.Tensor, torch.Tensor]] = OrderedDict()
+        self._values: dict[str, float] = {}  # V under the current weights (cleared on training)
+        self.invalid_candidates = 0
+
+    # -- schedule and value function ----------------------------------------------------
+
+    def epsilons(self, i: int | None = None) -> tuple[float, float]:
+        """(ε, ε_sample) at iteration ``i`` (default: the current one)."""
+        cfg, i = self.config, self.iterations_done if i is None else i
+        n = cfg.num_iterations
+        return (
+            epsilon_schedule(i, n, cfg.eps_start, cfg.eps_end, cfg.eps_decay),
+            epsilon_schedule(i, n, cfg.eps_sample_start, cfg.eps_sample_end, cfg.eps_sample_decay),
+        )
+
+    def _feature(self, key: str, state: DesignState | None, rules: tuple[int, ...]) -> Any:
+        hit = self._features.get(key)
+        if hit is not None:
+            self._features.move_to_end(key)
+            return hit
+        if state is None:
+            state = replay(self.space, rules)
+        x, adj = self.space.features(state)
+        hit = (torch.as_tensor(x, dtype=self.dtype), torch.as_tensor(adj, dtype=self.dtype))
+        self._features[key] = hit
+        if len(self._features) > self.config.feature_cache:
+            self._features.popitem(last=False)
+        return hit
+
+    def _forward(
+        self, items: list[tuple[str, DesignState | None, tuple[int, ...]]]
+    ) -> torch.Tensor:
+        graphs = [self._feature(k, s, r) for k, s, r in items]
+        x, adj, mask = pad_batch(graphs, self.dtype)
+        return self.model(x, adj, mask)[0]
+
+    def predict(self, states: list[DesignState]) -> list[float]:
+        """V(s) for each state under the current weights, in one batch (memoised per iteration)."""
+        todo = [s for s in dict.fromkeys(s.key for s in states) if s not in self._values]
+        if todo:
+            by_key = {s.key: s for s in states}
+            with torch.no_grad():
+                values = self._forward([(k, by_key[k], by_key[k].rules) for k in todo])
+            self._values.update(zip(todo, values.tolist(), strict=True))
+        return [self._values[s.key] for s in states]
+
+    # -- design phase -------------------------------------------------------------------
+
+    def _candidate(self, eps: float) -> list[DesignState] | None:
+        """One ε-greedy derivation (all its states), regenerated while it ends incomplete."""
+        for _ in range(self.config.max_candidate_tries):
+            state = self.space.initial()
+            trajectory = [state]
+            while not self.space.is_complete(state):
+                actions = self.space.actions(state)
+                if not actions:
+                    break
+                if self.rng.random() < eps:
+                    state = self.space.step(state, actions[int(self.rng.integers(len(actions)))])
+                else:
+                    nexts = [self.space.step(state, a) for a in actions]
+                    state = nexts[int(np.argmax(self.predict(nexts)))]
+                trajectory.append(state)
+            if self.space.is_complete(state):
+                return trajectory
+            self.invalid_candidates += 1
+        return None
+
+    def propose(self) -> Proposal | None:
+        eps, eps_sample = self.epsilons()
+        n = 1 if self.rng.random() < eps_sample else self.config.num_samples
+        candidates = [c for c in (self._candidate(eps) for _ in range(n)) if c is not None]
+        if not candidates:
+            return None
+        predicted = self.predict([c[-1] for c in candidates])
+        best = int(np.argmax(predicted))
+        chosen = candidates[best]
+        info = {
+            "epsilon": eps,
+            "epsilon_sample": eps_sample,
+            "candidates": n,
+            "predicted": predicted[best],
+            "_trajectory": [(s.key, s.rules) for s in chosen],
+        }
+        return Proposal(chosen[-1], self.iterations_done, info)
+
+    # -- evaluation and learning phases -------------------------------------------------
+
+    def observe(self, proposal: Proposal, outcome: Outcome) -> TrainingRecord:
+        cfg = self.config
+        reward = outcome.reward if outcome.valid else cfg.invalid_reward
+        for key, rules in proposal.info["_trajectory"]:
+            if key not in self.vhat:
+                self.pool.append((key, rules))
+                self.vhat[key] = reward
+            else:
+                self.vhat[key] = max(self.vhat[key], reward)
+        loss = self.train()
+        self.iterations_done += 1
+        return TrainingRecord(
+            iteration=proposal.iteration,
+            loss=loss,
+            prediction_error=abs(proposal.info["predicted"] - reward),
+            epsilon=proposal.info["epsilon"],
+        )
+
+    def train(self) -> float:
+        """``opt_iter`` Adam steps of MSE on pool minibatches; the mean loss."""
+        cfg = self.config
+        self._values.clear()
+        pool = list(self.pool)
+        losses = []
+        for _ in range(cfg.opt_iter):
+            m = min(len(pool), cfg.batch_size)
+            picks = self.rng.choice(len(pool), size=m, replace=False)
+            items = [(pool[j][0], None, pool[j][1]) for j in picks]
+            target = torch.tensor([self.vhat[k] for k, _, _ in items], dtype=self.dtype)
+            self.optimizer.zero_grad()
+            loss = torch.nn.functional.mse_loss(self._forward(items), target)
+            loss.backward()
+            self.optimizer.step()
+            losses.append(float(loss.detach()))
+        return float(np.mean(losses)) if losses else 0.0
+
+    def metrics(self) -> dict[str, float]:
+        eps, eps_sample = self.epsilons()
+        return {"epsilon": eps, "epsilon_sample": eps_sample, "states": float(len(self.pool))}
+
+    # -- checkpoint ---------------------------------------------------------------------
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "model": self.model.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "vhat": self.vhat,
+            "pool": list(self.pool),
+            "invalid_candidates": self.invalid_candidates,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.model.load_state_dict(state["model"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.vhat = dict(state["vhat"])
+        self.pool = deque(state["pool"], maxlen=self.config.states_pool_capacity)
+        self.invalid_candidates = state["invalid_candidates"]
+        self._values.clear()

@@ -1,0 +1,216 @@
+"""Monte Carlo tree search with UCT-RAVE on the *maximum* reward (original-semantics §6.3).
+
+Terms
+-----
+node
+    Statistics for one design, keyed by its exact design hash, so every rule sequence that
+    reaches the same design shares one node (transpositions). Unlike the original's
+    order-independent C++ hash, the key never merges two different designs (§6.4).
+Q, AMAF
+    Per action: visit count, reward sum and reward **max**; AMAF counts every iteration that
+    took the action at the node *or later* in the playout (all-moves-as-first).
+UCT score of a tried action
+    ``(1 - β)·Q_max + β·AMAF_max + sqrt(2 ln N_s / N_{s,a})`` with ``β = sqrt(k / (3 N_s + k))``,
+    ``k = amaf_threshold = 10``. Untried actions score +∞ and ties go to the lowest rule index
+    (Python's ``max``), so expansion order is deterministic.
+
+One iteration: select from the root while the state is in the tree (the available actions are
+the applicable rules minus those leading to a blocked node); add the first state not in the
+tree; from it run playouts (the first action by UCT, the rest uniformly random) until one gives
+a valid result, or block the node after ``max_tries`` failures and select again; back the
+result up through every playout state in the tree but the last.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from rgdsl.search.base import Outcome, Proposal, SearchBackend
+from rgdsl.search.space import DesignState
+
+__all__ = ["MCTSConfig", "MCTSSearch", "TreeNode"]
+
+
+@dataclass(frozen=True)
+class MCTSConfig:
+    """``max_tries``: failed playouts before a node is blocked (the code's 1000, the paper's
+    100); ``amaf_threshold``: the RAVE constant k in β."""
+
+    max_tries: int = 1000
+    amaf_threshold: float = 10.0
+
+
+@dataclass
+class TreeNode:
+    """Statistics of one design (see the module docstring)."""
+
+    visit_count: int = 0
+    result_sum: float = 0.0
+    result_max: float = -math.inf
+    action_visits: dict[int, int] = field(default_factory=dict)
+    action_sums: dict[int, float] = field(default_factory=dict)
+    action_maxes: dict[int, float] = field(default_factory=dict)
+    amaf_visits: dict[int, int] = field(default_factory=dict)
+    amaf_sums: dict[int, float] = field(default_factory=dict)
+    amaf_maxes: dict[int, float] = field(default_factory=dict)
+    blocked: bool = False
+
+
+def _bump(
+    visits: dict[int, int],
+    sums: dict[int, float],
+    maxes: dict[int, float],
+    action: int,
+    result: float,
+) -> None:
+    visits[action] = visits.get(action, 0) + 1
+    sums[action] = sums.get(action, 0.0) + result
+    maxes[action] = max(maxes.get(action, -math.inf), result)
+
+
+class MCTSSearch(SearchBackend):
+    """UCT-RAVE with transpositions, rejection sampling and blocking (module docstring)."""
+
+    name = "mcts"
+    Config = MCTSConfig
+    default_checkpoint_every = 10  # the tree grows; pickling it every iteration is O(n^2)
+
+    def __init__(self, space: Any, config: MCTSConfig | None = None, *, seed: int = 0):
+        super().__init__(space, config, seed=seed)
+        self.nodes: dict[str, TreeNode] = {}
+        self.nblocked = 0
+        self.leaf: list[DesignState] | None = None  # selection path, root first
+        self.leaf_actions: list[int] = []
+        self.leaf_serial = 0
+        self.tries = 0
+
+    # -- policy -------------------------------------------------------------------------
+
+    def uct_score(self, node: TreeNode, action: int) -> float:
+        n_sa = node.action_visits.get(action, 0)
+        if n_sa == 0:
+            return math.inf
+        k = self.config.amaf_threshold
+        beta = math.sqrt(k / (3 * node.visit_count + k))
+        q = (1 - beta) * node.action_maxes[action] + beta * node.amaf_maxes.get(action, -math.inf)
+        return q + math.sqrt(2 * math.log(node.visit_count) / n_sa)
+
+    def select_action(self, state: DesignState) -> tuple[int, DesignState] | None:
+        """The action to take at ``state`` and the state it leads to, or None if none is left."""
+        actions = self.space.actions(state)
+        nexts: dict[int, DesignState] = {}
+        if self.nblocked:
+            for a in actions:
+                nexts[a] = self.space.step(state, a)
+            actions = [
+                a
+                for a in actions
+                if not (nexts[a].key in self.nodes and self.nodes[nexts[a].key].blocked)
+            ]
+        if not actions:
+            return None
+        node = self.nodes.get(state.key)
+        if node is not None:
+            action = max(actions, key=lambda a: self.uct_score(node, a))
+        else:
+            action = actions[int(self.rng.integers(len(actions)))]
+        nxt = nexts.get(action)
+        return action, (nxt if nxt is not None else self.space.step(state, action))
+
+    # -- one iteration, as a state machine over propose/observe -------------------------
+
+    def _select_and_expand(self) -> None:
+        state = self.space.initial()
+        path, actions = [state], []
+        while state.key in self.nodes:
+            choice = self.select_action(state)
+            if choice is None:
+                break
+            action, state = choice
+            path.append(state)
+            actions.append(action)
+        self.nodes.setdefault(state.key, TreeNode())
+        self.leaf, self.leaf_actions, self.tries = path, actions, 0
+        self.leaf_serial += 1
+
+    def _fail(self) -> bool:
+        """Count a failed playout; block the leaf after max_tries. False if the root is blocked."""
+        self.tries += 1
+        if self.tries < self.config.max_tries:
+            return True
+        assert self.leaf is not None
+        node = self.nodes[self.leaf[-1].key]
+        node.blocked = True
+        self.nblocked += 1
+        self.leaf = None
+        return len(self.leaf_actions) > 0
+
+    def propose(self) -> Proposal | None:
+        while True:
+            if self.leaf is None:
+                if self.nodes.get(self.space.initial().key, TreeNode()).blocked:
+                    return None
+                self._select_and_expand()
+            assert self.leaf is not None
+            states, actions = list(self.leaf), list(self.leaf_actions)
+            while (choice := self.select_action(states[-1])) is not None:
+                actions.append(choice[0])
+                states.append(choice[1])
+            if self.space.is_complete(states[-1]):
+                info = {
+                    "_keys": [s.key for s in states],
+                    "_actions": actions,
+                    "_leaf": self.leaf_serial,
+                }
+                return Proposal(states[-1], self.iterations_done, info)
+            if not self._fail():
+                return None
+
+    def observe(self, proposal: Proposal, outcome: Outcome) -> None:
+        if proposal.iteration != self.iterations_done:
+            return  # a batch-mate of an iteration that has already ended
+        if not outcome.valid:
+            if proposal.info["_leaf"] == self.leaf_serial and self.leaf is not None:
+                self._fail()
+            return
+        self._backpropagate(proposal.info["_keys"], proposal.info["_actions"], outcome.reward)
+        self.iterations_done += 1
+        self.leaf = None
+
+    def _backpropagate(self, keys: list[str], actions: list[int], result: float) -> None:
+        for i, key in enumerate(keys[:-1]):
+            node = self.nodes.get(key)
+            if node is None:
+                continue
+            node.visit_count += 1
+            node.result_sum += result
+            node.result_max = max(node.result_max, result)
+            _bump(node.action_visits, node.action_sums, node.action_maxes, actions[i], result)
+            for a in set(actions[i:]):
+                _bump(node.amaf_visits, node.amaf_sums, node.amaf_maxes, a, result)
+
+    # -- checkpoint ---------------------------------------------------------------------
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "nodes": self.nodes,
+            "nblocked": self.nblocked,
+            "leaf": None if self.leaf is None else [s.rules for s in self.leaf],
+            "leaf_actions": self.leaf_actions,
+            "leaf_serial": self.leaf_serial,
+            "tries": self.tries,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        from rgdsl.search.space import replay
+
+        self.nodes = state["nodes"]
+        self.nblocked = state["nblocked"]
+        self.leaf = (
+            None if state["leaf"] is None else [replay(self.space, r) for r in state["leaf"]]
+        )
+        self.leaf_actions = state["leaf_actions"]
+        self.leaf_serial = state["leaf_serial"]
+        self.tries = state["tries"]

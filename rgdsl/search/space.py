@@ -1,0 +1,150 @@
+"""The design space a search walks: states, actions, and the step from one to the next.
+
+Terms (original-semantics §1.7)
+-------------------------------
+state
+    A design graph (partial or complete) together with the rule indices applied to reach it
+    from the initial graph, and its exact design hash (:attr:`DesignState.key`).
+action
+    A rule *index*. The actions of a state are the rules, in rule order, that have at least one
+    applicable match, and only while fewer than ``max_depth`` rules have been applied (the
+    original's search depth, 40).
+step
+    Applying an action at its *first* applicable match (the original never chooses a match).
+
+Backends see only this protocol, so they run unchanged over the real grammar
+(:class:`GrammarSpace`) or over the small :class:`~rgdsl.search.toy.ToySpace` their tests use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from rgdsl.diag import DeriveError
+
+__all__ = ["DEFAULT_MAX_DEPTH", "DesignSpace", "DesignState", "GrammarSpace"]
+
+#: The original's ``-d40`` search depth.
+DEFAULT_MAX_DEPTH = 40
+
+
+@dataclass(frozen=True)
+class DesignState:
+    """One point of the design space.
+
+    ``graph`` is whatever the space derives (a networkx graph for :class:`GrammarSpace`);
+    ``rules`` the rule indices applied from the initial graph; ``key`` the exact design hash
+    (equal keys ⇔ isomorphic designs), used for transpositions and lookup tables.
+    """
+
+    graph: Any = field(compare=False, repr=False)
+    rules: tuple[int, ...]
+    key: str
+
+    @property
+    def depth(self) -> int:
+        return len(self.rules)
+
+
+@runtime_checkable
+class DesignSpace(Protocol):
+    """What a search backend needs from a grammar (see the module docstring)."""
+
+    rule_names: tuple[str, ...]
+    max_depth: int
+    #: width C of :meth:`features` rows (the GNN input width)
+    feature_width: int
+
+    def initial(self) -> DesignState:
+        """The start state (the original's single ``robot`` node)."""
+
+    def actions(self, state: DesignState) -> list[int]:
+        """Applicable rule indices, ascending; empty when complete or at ``max_depth``."""
+
+    def step(self, state: DesignState, action: int) -> DesignState:
+        """``state`` with rule ``action`` applied at its first applicable match."""
+
+    def is_complete(self, state: DesignState) -> bool:
+        """True when the design has no nonterminal left."""
+
+    def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
+        """GNN input ``(x[n, C], adj[n, n])`` for a partial or complete design."""
+
+    def identity(self) -> dict[str, Any]:
+        """What makes two spaces the same for a results store (grammar hash, depth)."""
+
+
+def replay(space: DesignSpace, rules: Sequence[int]) -> DesignState:
+    """Re-derive the state reached by ``rules``; raises ``DeriveError`` naming the bad step."""
+    state = space.initial()
+    for step, action in enumerate(rules):
+        if action not in space.actions(state):
+            names = space.rule_names
+            name = names[action] if 0 <= action < len(names) else "?"
+            raise DeriveError(
+                f"rule {action} ({name!r}) has no applicable match at step {step} of the "
+                f"sequence {list(rules)}"
+            )
+        state = space.step(state, action)
+    return state
+
+
+class GrammarSpace:
+    """The design space of a compiled grammar, over :mod:`rgdsl.derive`.
+
+    Parameters
+    ----------
+    grammar
+        A compiled :class:`~rgdsl.derive.grammar.Grammar`.
+    max_depth
+        At most this many rules are applied (the original's ``-d40``).
+    """
+
+    def __init__(self, grammar: Any, *, max_depth: int = DEFAULT_MAX_DEPTH) -> None:
+        from rgdsl import derive
+
+        self._derive = derive
+        self.grammar = grammar
+        self.max_depth = max_depth
+        self.rule_names = tuple(grammar.rule_names)
+        self._labels = tuple(grammar.pattern_labels)
+        from rgdsl.search.ghs.features import FEATURE_BASE_WIDTH
+
+        self.feature_width = FEATURE_BASE_WIDTH + len(self._labels)
+
+    def initial(self) -> DesignState:
+        graph = self._derive.initial_graph(self.grammar)
+        return DesignState(graph, (), self._derive.canonical_hash(graph))
+
+    def actions(self, state: DesignState) -> list[int]:
+        if state.depth >= self.max_depth:
+            return []
+        return sorted(self._derive.applicable_rules(self.grammar, state.graph))
+
+    def step(self, state: DesignState, action: int) -> DesignState:
+        rule = self.grammar.rules[action]
+        matches = self._derive.applicable_matches(rule, state.graph)
+        if not matches:
+            raise DeriveError(f"rule {action} ({rule.name!r}) has no applicable match here")
+        graph = self._derive.apply_rule(state.graph, rule, matches[0])
+        return DesignState(graph, (*state.rules, action), self._derive.canonical_hash(graph))
+
+    def is_complete(self, state: DesignState) -> bool:
+        return bool(self._derive.is_complete(state.graph))
+
+    def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
+        from rgdsl.robot.build import build_robot
+        from rgdsl.search.ghs.features import robot_features
+
+        return robot_features(build_robot(state.graph), self._labels)
+
+    def identity(self) -> dict[str, Any]:
+        return {
+            "grammar": self.grammar.name,
+            "grammar_hash": self.grammar.content_hash,
+            "max_depth": self.max_depth,
+        }

@@ -1,0 +1,136 @@
+"""The rows of a results store: what one search is, one evaluation, one training step.
+
+A :class:`SearchMeta` identifies a search; resuming checks the stored one against the new one
+field by field (:meth:`SearchMeta.mismatches`), so a store is never continued by a different
+search. An :class:`EvaluationRecord` is written the moment its evaluation finishes.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from datetime import UTC, datetime
+from typing import Any
+
+__all__ = [
+    "IDENTITY_FIELDS",
+    "Checkpoint",
+    "EvaluationRecord",
+    "SearchMeta",
+    "TrainingRecord",
+    "now_iso",
+]
+
+
+def now_iso() -> str:
+    return datetime.now(UTC).isoformat(timespec="milliseconds")
+
+
+#: fields of :class:`SearchMeta` that must agree for a store to be resumed
+IDENTITY_FIELDS = (
+    "grammar_hash",
+    "terrain",
+    "evaluator_config",
+    "search_config",
+    "backend",
+    "seed",
+    "batch",
+)
+
+
+@dataclass(frozen=True)
+class SearchMeta:
+    """Everything that defines a search (and a little provenance).
+
+    ``evaluator_config`` and ``search_config`` are JSON-able dicts; ``batch`` is the number of
+    proposals in flight at once (``-j``), which changes the proposal order and so the search.
+    """
+
+    grammar_name: str
+    grammar_hash: str
+    grammar_text: str
+    terrain: str
+    evaluator_config: dict[str, Any]
+    search_config: dict[str, Any]
+    backend: str
+    seed: int
+    batch: int = 1
+    created: str = field(default_factory=now_iso)
+    rgdsl_version: str = ""
+
+    def to_rows(self) -> dict[str, str]:
+        """``{key: JSON text}`` for the store's ``meta`` table."""
+        return {k: json.dumps(v, sort_keys=True) for k, v in asdict(self).items()}
+
+    @classmethod
+    def from_rows(cls, rows: dict[str, str]) -> SearchMeta:
+        known = cls.__dataclass_fields__
+        return cls(**{k: json.loads(v) for k, v in rows.items() if k in known})
+
+    def mismatches(self, other: SearchMeta) -> list[str]:
+        """Human-readable differences in the identity fields (empty when compatible)."""
+        out = []
+        for name in IDENTITY_FIELDS:
+            mine, theirs = getattr(self, name), getattr(other, name)
+            if _canon(mine) != _canon(theirs):
+                out.append(f"{name}: store has {_short(mine)}, this run has {_short(theirs)}")
+        return out
+
+
+def _canon(value: Any) -> str:
+    return json.dumps(value, sort_keys=True)
+
+
+def _short(value: Any) -> str:
+    text = _canon(value)
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
+@dataclass(frozen=True)
+class EvaluationRecord:
+    """One finished evaluation.
+
+    ``eval_index`` numbers evaluations 0, 1, ... in proposal order (the replay order);
+    ``iteration`` is the backend iteration it belongs to (random and MCTS retry invalid designs
+    within one iteration). ``reward`` is ``None`` for an invalid design, with ``reason``.
+    ``reused_from`` is the eval_index whose stored result was reused instead of simulating.
+    """
+
+    eval_index: int
+    iteration: int
+    design_hash: str
+    rule_names: tuple[str, ...]
+    rule_indices: tuple[int, ...]
+    reward: float | None
+    reason: str
+    eval_seed: int
+    wall_time: float = 0.0
+    worker: str = ""
+    finished_at: str = field(default_factory=now_iso)
+    reused_from: int | None = None
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return self.reward is not None
+
+
+@dataclass(frozen=True)
+class TrainingRecord:
+    """One learning phase (GHS): mean training loss and the evaluated design's prediction error."""
+
+    iteration: int
+    loss: float
+    prediction_error: float
+    epsilon: float | None = None
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """A backend's saved state, valid before evaluation ``next_index``."""
+
+    next_index: int
+    iterations_done: int
+    backend: str
+    state: bytes
+    created: str = field(default_factory=now_iso)

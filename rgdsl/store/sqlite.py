@@ -1,0 +1,352 @@
+"""A crash-proof results store: one SQLite file per search.
+
+Durability
+----------
+The file is in WAL mode with ``synchronous=FULL``, and every evaluation is its own committed
+transaction, written the moment it finishes. A commit in WAL mode is atomic: a process killed
+with SIGKILL at any instant leaves either the whole row or none of it, and ``FULL`` also
+survives an OS crash or power loss (``NORMAL`` would only survive a process crash; an fsync per
+evaluation is negligible next to seconds of simulation). Checkpoints of the backend are rows
+too, so the last committed one always matches the evaluations before it.
+
+Concurrency
+-----------
+One writer at a time: a writing store holds an exclusive ``flock`` on the file for as long as it
+is open (released by the kernel if the process dies), so two searches cannot interleave rows in
+one store. Readers (``rgc results`` during a search) do not take it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from rgdsl.diag import StoreError
+from rgdsl.store.records import (
+    Checkpoint,
+    EvaluationRecord,
+    SearchMeta,
+    TrainingRecord,
+)
+
+__all__ = ["SCHEMA_VERSION", "Store"]
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS evaluations (
+    eval_index INTEGER PRIMARY KEY,
+    iteration INTEGER NOT NULL,
+    design_hash TEXT NOT NULL,
+    rule_names TEXT NOT NULL,
+    rule_indices TEXT NOT NULL,
+    reward REAL,
+    reason TEXT NOT NULL DEFAULT '',
+    eval_seed INTEGER NOT NULL,
+    wall_time REAL NOT NULL DEFAULT 0,
+    worker TEXT NOT NULL DEFAULT '',
+    finished_at TEXT NOT NULL,
+    reused_from INTEGER,
+    info TEXT NOT NULL DEFAULT '{}'
+);
+CREATE INDEX IF NOT EXISTS evaluations_cache ON evaluations (design_hash, eval_seed);
+CREATE TABLE IF NOT EXISTS checkpoints (
+    next_index INTEGER PRIMARY KEY,
+    iterations_done INTEGER NOT NULL,
+    backend TEXT NOT NULL,
+    created TEXT NOT NULL,
+    state BLOB NOT NULL
+);
+CREATE TABLE IF NOT EXISTS training (
+    iteration INTEGER PRIMARY KEY,
+    loss REAL NOT NULL,
+    prediction_error REAL NOT NULL,
+    epsilon REAL
+);
+"""
+
+_EVAL_COLUMNS = (
+    "eval_index, iteration, design_hash, rule_names, rule_indices, reward, reason, eval_seed, "
+    "wall_time, worker, finished_at, reused_from, info"
+)
+
+
+def _lock(path: Path) -> int | None:
+    """Take an exclusive advisory lock on ``path``; StoreError if another process holds it."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX: rely on SQLite's own locking
+        return None
+    fd = os.open(path, os.O_RDWR)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as err:
+        os.close(fd)
+        raise StoreError(
+            f"{path}: the results store is in use by another search (it is locked). Wait for "
+            f"that search to finish or stop it, or pass a different --store."
+        ) from err
+    return fd
+
+
+class Store:
+    """An open results store. Use :meth:`create`, :meth:`open` or :meth:`open_or_create`."""
+
+    def __init__(self, path: Path, conn: sqlite3.Connection, lock_fd: int | None) -> None:
+        self.path = path
+        self._conn = conn
+        self._lock_fd = lock_fd
+        self._keep_checkpoints = 2
+
+    # -- opening ------------------------------------------------------------------------
+
+    @classmethod
+    def _connect(cls, path: Path, *, write: bool) -> Store:
+        lock_fd = _lock(path) if write else None
+        try:
+            conn = sqlite3.connect(path, timeout=10.0, isolation_level=None)
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+        except sqlite3.DatabaseError as err:
+            if lock_fd is not None:
+                os.close(lock_fd)
+            raise _wrap(path, err) from err
+        return cls(path, conn, lock_fd)
+
+    @classmethod
+    def create(cls, path: str | Path, meta: SearchMeta) -> Store:
+        """A new, empty store at ``path`` (which must not exist) describing ``meta``."""
+        path = Path(path)
+        if path.exists():
+            raise StoreError(f"{path}: already exists; open it to resume, or choose a new name")
+        path.touch()
+        store = cls._connect(path, write=True)
+        with store._transaction():
+            for statement in filter(str.strip, _SCHEMA.split(";")):
+                store._conn.execute(statement)
+            rows = {**meta.to_rows(), "schema_version": json.dumps(SCHEMA_VERSION)}
+            store._conn.executemany("INSERT INTO meta VALUES (?, ?)", rows.items())
+        return store
+
+    @classmethod
+    def open(cls, path: str | Path, *, write: bool = False) -> Store:
+        """An existing store; StoreError if it is missing, corrupt, locked or not a store."""
+        path = Path(path)
+        if not path.is_file():
+            raise StoreError(f"{path}: no such results store")
+        store = cls._connect(path, write=write)
+        try:
+            tables = {
+                r[0]
+                for r in store._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
+            }
+            if not {"meta", "evaluations", "checkpoints", "training"} <= tables:
+                raise StoreError(
+                    f"{path}: not an rgdsl results store (an SQLite file without its tables). "
+                    f"Pass the .sqlite file written by `rgc search --store`."
+                )
+            version = store._meta_value("schema_version")
+            if version != SCHEMA_VERSION:
+                raise StoreError(
+                    f"{path}: results store schema {version}, this rgdsl reads {SCHEMA_VERSION}"
+                )
+            store.meta  # noqa: B018 - validate now rather than on first use
+        except sqlite3.DatabaseError as err:
+            store.close()
+            raise _wrap(path, err) from err
+        except StoreError:
+            store.close()
+            raise
+        return store
+
+    @classmethod
+    def open_or_create(cls, path: str | Path, meta: SearchMeta) -> tuple[Store, bool]:
+        """``(store, resumed)``: open and check an existing store, or create a new one.
+
+        Raises StoreError listing every identity field that differs (another grammar, terrain,
+        evaluator or search configuration, backend, seed or batch size).
+        """
+        path = Path(path)
+        if not path.exists():
+            return cls.create(path, meta), False
+        store = cls.open(path, write=True)
+        diffs = store.meta.mismatches(meta)
+        if diffs:
+            store.close()
+            raise StoreError(
+                f"{path}: this store belongs to a different search, so it cannot be resumed "
+                f"({'; '.join(diffs)}). Use the original settings to resume, or pass a new "
+                f"--store to start a fresh search."
+            )
+        return store, True
+
+    def close(self) -> None:
+        self._conn.close()
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)
+            self._lock_fd = None
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- meta ---------------------------------------------------------------------------
+
+    def _meta_value(self, key: str) -> Any:
+        row = self._conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        return None if row is None else json.loads(row[0])
+
+    @property
+    def meta(self) -> SearchMeta:
+        rows = dict(self._conn.execute("SELECT key, value FROM meta"))
+        try:
+            return SearchMeta.from_rows(rows)
+        except (TypeError, ValueError) as err:
+            raise StoreError(f"{self.path}: the store's meta table is damaged: {err}") from err
+
+    # -- evaluations --------------------------------------------------------------------
+
+    def add_evaluation(self, rec: EvaluationRecord) -> None:
+        """Insert and commit one finished evaluation (idempotent on ``eval_index``)."""
+        values = (
+            rec.eval_index,
+            rec.iteration,
+            rec.design_hash,
+            json.dumps(list(rec.rule_names)),
+            json.dumps(list(rec.rule_indices)),
+            rec.reward,
+            rec.reason,
+            rec.eval_seed,
+            rec.wall_time,
+            rec.worker,
+            rec.finished_at,
+            rec.reused_from,
+            json.dumps(rec.info, sort_keys=True, default=float),
+        )
+        with self._transaction():
+            self._conn.execute(
+                f"INSERT OR IGNORE INTO evaluations ({_EVAL_COLUMNS}) "
+                f"VALUES ({', '.join('?' * 13)})",
+                values,
+            )
+
+    def iter_evaluations(self, *, start: int = 0) -> Iterator[EvaluationRecord]:
+        """Evaluations with ``eval_index >= start`` in index order (lazily)."""
+        cur = self._conn.execute(
+            f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE eval_index >= ? ORDER BY eval_index",
+            (start,),
+        )
+        for row in cur:
+            yield _record(row)
+
+    def count_evaluations(self) -> int:
+        return self._conn.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+
+    def find_cached(self, design_hash: str, eval_seed: int) -> EvaluationRecord | None:
+        """An earlier evaluation of the same design with the same seed (this store's terrain
+        and evaluator config are fixed), if any."""
+        row = self._conn.execute(
+            f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE design_hash = ? AND eval_seed = ? "
+            "ORDER BY eval_index LIMIT 1",
+            (design_hash, eval_seed),
+        ).fetchone()
+        return None if row is None else _record(row)
+
+    # -- checkpoints and training -------------------------------------------------------
+
+    def save_checkpoint(self, ckpt: Checkpoint) -> None:
+        """Commit ``ckpt``, keeping only the newest two."""
+        with self._transaction():
+            self._conn.execute(
+                "INSERT OR REPLACE INTO checkpoints VALUES (?, ?, ?, ?, ?)",
+                (ckpt.next_index, ckpt.iterations_done, ckpt.backend, ckpt.created, ckpt.state),
+            )
+            self._conn.execute(
+                "DELETE FROM checkpoints WHERE next_index NOT IN "
+                "(SELECT next_index FROM checkpoints ORDER BY next_index DESC LIMIT ?)",
+                (self._keep_checkpoints,),
+            )
+
+    def last_checkpoint(self) -> Checkpoint | None:
+        row = self._conn.execute(
+            "SELECT next_index, iterations_done, backend, state, created FROM checkpoints "
+            "ORDER BY next_index DESC LIMIT 1"
+        ).fetchone()
+        if row is None:
+            return None
+        return Checkpoint(row[0], row[1], row[2], bytes(row[3]), row[4])
+
+    def add_training(self, rec: TrainingRecord) -> None:
+        with self._transaction():
+            self._conn.execute(
+                "INSERT OR REPLACE INTO training VALUES (?, ?, ?, ?)",
+                (rec.iteration, rec.loss, rec.prediction_error, rec.epsilon),
+            )
+
+    def iter_training(self) -> Iterator[TrainingRecord]:
+        for row in self._conn.execute("SELECT * FROM training ORDER BY iteration"):
+            yield TrainingRecord(*row)
+
+    # -- plumbing -----------------------------------------------------------------------
+
+    def _transaction(self) -> _Transaction:
+        return _Transaction(self._conn, self.path)
+
+
+class _Transaction:
+    """``BEGIN IMMEDIATE`` ... ``COMMIT`` (rollback on error), mapping SQLite errors."""
+
+    def __init__(self, conn: sqlite3.Connection, path: Path) -> None:
+        self.conn, self.path = conn, path
+
+    def __enter__(self) -> None:
+        try:
+            self.conn.execute("BEGIN IMMEDIATE")
+        except sqlite3.DatabaseError as err:
+            raise _wrap(self.path, err) from err
+
+    def __exit__(self, exc_type: type | None, exc: BaseException | None, tb: object) -> None:
+        try:
+            if exc_type is None:
+                self.conn.execute("COMMIT")
+            else:
+                self.conn.execute("ROLLBACK")
+        except sqlite3.DatabaseError as err:
+            raise _wrap(self.path, err) from err
+
+
+def _record(row: tuple[Any, ...]) -> EvaluationRecord:
+    return EvaluationRecord(
+        eval_index=row[0],
+        iteration=row[1],
+        design_hash=row[2],
+        rule_names=tuple(json.loads(row[3])),
+        rule_indices=tuple(json.loads(row[4])),
+        reward=row[5],
+        reason=row[6],
+        eval_seed=row[7],
+        wall_time=row[8],
+        worker=row[9],
+        finished_at=row[10],
+        reused_from=row[11],
+        info=json.loads(row[12]),
+    )
+
+
+def _wrap(path: Path, err: sqlite3.DatabaseError) -> StoreError:
+    text = str(err)
+    if "locked" in text or "busy" in text:
+        return StoreError(f"{path}: the results store is locked by another process ({text})")
+    if "not a database" in text or "malformed" in text or "corrupt" in text:
+        return StoreError(
+            f"{path}: not a readable results store: the file is corrupt or not SQLite ({text}). "
+            f"Restore it from a copy, or start a new search with a different --store."
+        )
+    return StoreError(f"{path}: results store error: {text}")
