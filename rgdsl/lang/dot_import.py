@@ -335,8 +335,8 @@ class _Parser:
                 graphs.append(self.parse_graph())
             except _Sync:
                 self.graph = None
-                # resynchronise at the next `digraph`/`strict`/`graph` keyword that can begin a
-                # block (one following a '}' or at the start of a line of its own)
+                # resynchronise at the next keyword that can begin a block, so every broken
+                # digraph is reported and the intact ones are still checked
                 self.i = max(self.i, start + 1)
                 while not self.at("eof") and not self._at_block_start():
                     self.i += 1
