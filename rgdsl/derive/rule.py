@@ -145,7 +145,14 @@ class RhsEdge:
 
 @dataclass(frozen=True)
 class Rule:
-    """One production: rewrite a match of ``lhs_nodes``/``lhs_edges`` into the RHS graph."""
+    """One production: rewrite a match of ``lhs_nodes``/``lhs_edges`` into the RHS graph.
+
+    Canonical order (the ``.rg`` compiler and the DOT importer both produce it, so equal
+    grammars compare ``==``): ``lhs_nodes`` in order of first appearance in the pattern;
+    ``rhs_nodes`` lists the kept nodes first, in LHS order, then the created nodes in order of
+    first appearance in the RHS; edge indices refer to these orders, and a mirrored pair is
+    two consecutive ``rhs_edges``, the second with ``mirror=True``.
+    """
 
     name: str
     lhs_nodes: tuple[PatternNode, ...]
