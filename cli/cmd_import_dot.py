@@ -38,7 +38,7 @@ def import_dot_cmd(
 ) -> None:
     """Import DOT_FILE (the original RoboGrammar format) and print it as .rg source."""
     try:
-        text = dot_file.read_text(encoding="utf-8")
+        text = dot_file.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as err:
         click.echo(f"{dot_file}: error: cannot read the file: {err}", err=True)
         sys.exit(1)

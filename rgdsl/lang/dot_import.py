@@ -1088,7 +1088,11 @@ def load_dot(path: str | Path, *, name: str | None = None, start: str | None = N
     """Import an original RoboGrammar ``.dot`` grammar file (name defaults to the file stem)."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")
     except OSError as err:
         raise GrammarError(f"{p}: cannot read DOT grammar: {err.strerror or err}") from err
+    except UnicodeDecodeError as err:
+        raise GrammarError(
+            f"{p}: cannot read DOT grammar: not UTF-8 text (byte {err.start}); save it as UTF-8"
+        ) from err
     return dot_to_grammar(text, path=str(p), name=name, start=start)

@@ -441,6 +441,13 @@ def test_trailing_junk_is_an_error_not_ignored():
     assert [(d.code, d.span.line) for d in errors] == [("RG150", 2)]
 
 
+def test_unreadable_file_is_a_grammar_error(tmp_path):
+    path = tmp_path / "latin1.dot"
+    path.write_bytes(b"digraph r { \xff }")
+    with pytest.raises(GrammarError, match="not UTF-8"):
+        load_dot(path)
+
+
 def test_file_without_digraphs_is_an_error():
     _, errors = errors_of("// nothing here\n")
     assert [d.code for d in errors] == ["RG152"]
