@@ -116,6 +116,10 @@ def eval_cmd(
     from rgdsl.exec import evaluate
 
     overrides = _parse_sets(sets)
+    if video is not None:  # the GL backend must be chosen before mujoco is imported
+        from rgdsl.mjcf.render import select_gl_backend
+
+        select_gl_backend()
     graph, label = _design_graph(design, rules, indices)
     console = Console(stderr=True)
     with Progress(
@@ -153,7 +157,25 @@ def eval_cmd(
         output.write_text(result.to_json(), encoding="utf-8")
         click.echo(f"wrote {output}")
     if video is not None:
-        from rgdsl.exec.video import write_video
-
-        write_video(graph, result, video)
+        _write_video(graph, terrain, result, video)
         click.echo(f"wrote {video}")
+
+
+def _write_video(graph: Any, terrain: str, result: Any, path: Path) -> None:
+    """Replay the applied controls from the start pose and write them as a video."""
+    from rgdsl.exec.evaluate import build_model
+    from rgdsl.mjcf.render import RenderConfig, render_rollout, write_video
+
+    if not len(result.controls):
+        raise ConfigError(f"no video: the design was not simulated ({result.reason}).")
+    model = build_model(graph, terrain)
+    config = RenderConfig()
+    seconds = len(result.controls) * result.control_interval * result.timestep
+    frames = render_rollout(
+        model,
+        controls=result.controls,
+        control_interval=result.control_interval,
+        seconds=seconds,
+        config=config,
+    )
+    write_video(path, frames, config.fps)

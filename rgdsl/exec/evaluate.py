@@ -26,11 +26,12 @@ from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
 from rgdsl.diag import DesignFileError
 
 if TYPE_CHECKING:
+    import mujoco
     import networkx as nx
 
     from rgdsl.robot.model import Robot
 
-__all__ = ["RESULT_FORMAT", "EvalResult", "evaluate", "load_result"]
+__all__ = ["RESULT_FORMAT", "EvalResult", "build_model", "evaluate", "load_result"]
 
 #: identifies an rgdsl evaluation-result JSON file (bump the version on incompatible change)
 RESULT_FORMAT = "rgdsl-eval-result"
@@ -167,6 +168,14 @@ def _horizon_hint(terrain: Any) -> int | None:
         if isinstance(value, int) and not isinstance(value, bool):
             return value
     return None
+
+
+def build_model(design: nx.MultiDiGraph | Robot, terrain: Any = "flat") -> mujoco.MjModel:
+    """The compiled model ``evaluate`` simulates (no self-collision check): for replays."""
+    from rgdsl.mjcf.compile import compile_model
+
+    terrain_obj, _ = _terrain_of(terrain)
+    return compile_model(_robot_of(design), terrain_obj, validate=False)
 
 
 def resolve_config(
