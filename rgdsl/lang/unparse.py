@@ -13,7 +13,8 @@ What the printer decides, and why
   the grammar already names (``type_name`` of a label compiled from ``.rg``) keeps its name;
   otherwise the name comes from where the attributes first appear: ``make_X`` refinements give
   ``X``, a created node or the edge into it gives the node's name (``limb_mount``,
-  ``limb_mount_joint``), anything else ``RULE_NODE``. Only non-default attributes are printed
+  ``limb_mount_joint``), a rule that makes one kind of link gives its own name (``make_X``:
+  ``X``), anything else ``X_NODE``. Only non-default attributes are printed
   (a joint's ``type`` always is), with units (``m``, ``deg``, ``kg/m``, ``N*m``).
 - A rule that is exactly the expansion of the one-line refinement sugar prints as
   ``rule r: A => B``; every other rule prints as ``rule r { lhs {...} rhs {...} }`` with every
@@ -205,18 +206,25 @@ class _Printer:
         else:
             self.types[key] = self._unique(fallback)
 
+    def _is_free(self, name: str) -> bool:
+        """Whether a rule-local node name can name a type: an identifier that is no symbol."""
+        return bool(_IDENT.match(name)) and name not in self.declared and name not in KEYWORDS
+
     def _name_types(self) -> None:
         for rule in self.g.rules:
             short = rule.name[5:] if rule.name.startswith("make_") else rule.name
             refinement = _refinement(rule) is not None
+            links = {n.label.link for n in rule.rhs_nodes if n.label and n.label.link}
             for node in rule.rhs_nodes:
                 label = node.label
                 if label is None or label.link is None:
                     continue
                 if refinement:
                     fallback = short
-                elif node.lhs_index is None and node.name not in self.declared:
+                elif node.lhs_index is None and self._is_free(node.name):
                     fallback = node.name
+                elif len(links) == 1:  # the rule makes one kind of link: name it after the rule
+                    fallback = short
                 else:
                     fallback = f"{short}_{node.name}"
                 self._add_type(self._key("link", label), fallback)
@@ -227,7 +235,7 @@ class _Printer:
                 dst = rule.rhs_nodes[edge.target]
                 if refinement:
                     fallback = short
-                elif dst.lhs_index is None and dst.name not in self.declared:
+                elif dst.lhs_index is None and self._is_free(dst.name):
                     fallback = f"{dst.name}_joint"
                 else:
                     fallback = f"{short}_joint"
