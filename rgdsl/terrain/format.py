@@ -220,7 +220,7 @@ class _Checker:
                 continue
             out[key] = converted
         for key, (_, default, doc) in schema.items():
-            if key in out:
+            if key in out or key in values:  # present (a wrong type was already reported)
                 continue
             if default is REQUIRED:
                 self.error(CODE_MISSING, f"missing key {key!r} in {where}", table, index, None,

@@ -1,0 +1,88 @@
+"""`rgc export`, `rgc render` and `rgc terrains` from the command line."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mujoco
+import pytest
+from click.testing import CliRunner
+
+from rgdsl.cli.main import main
+
+
+def run(*args: str):
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def test_terrains_lists_names_with_descriptions() -> None:
+    result = run("terrains")
+    assert result.exit_code == 0
+    lines = result.output.splitlines()
+    assert [line.split()[0] for line in lines] == ["flat", "frozen_lake", "gap", "ridged", "stepped", "wall"]
+    assert "horizon 32" in lines[-1]
+
+
+def test_export_writes_mjcf_that_mujoco_loads(frozen_lake_design: Path, tmp_path: Path) -> None:
+    out = tmp_path / "robot.xml"
+    result = run("export", str(frozen_lake_design), "--terrain", "ridged", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    model = mujoco.MjModel.from_xml_string(out.read_text())
+    assert mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "terrain_ridge0") >= 0
+
+
+def test_export_robot_only_has_no_terrain(frozen_lake_design: Path) -> None:
+    result = run("export", str(frozen_lake_design), "--robot-only")
+    assert result.exit_code == 0
+    assert "terrain_" not in result.output and "<actuator>" in result.output
+
+
+def test_export_with_an_unknown_terrain_is_a_one_line_error(frozen_lake_design: Path) -> None:
+    result = CliRunner().invoke(main, ["export", str(frozen_lake_design), "--terrain", "moon"])
+    assert result.exit_code == 1
+    assert "Shipped terrains" in result.output
+
+
+def _gl_available() -> bool:
+    from rgdsl.mjcf.render import GL_BACKENDS, _probe
+
+    return any(_probe(b) for b in GL_BACKENDS)
+
+
+@pytest.fixture(scope="module")
+def gl() -> None:
+    if not _gl_available():
+        pytest.skip("no offscreen OpenGL backend (install libegl1 libgl1-mesa-dri or libosmesa6)")
+
+
+def rgc_subprocess(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    return subprocess.run([sys.executable, "-m", "rgdsl.cli.main", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=240)
+
+
+def test_render_writes_an_image_and_a_gif_of_a_control_sequence(gl, frozen_lake_design: Path, tmp_path: Path, frozen_lake_robot) -> None:
+    import imageio.v3 as iio
+
+    controls = tmp_path / "result.json"
+    controls.write_text(json.dumps({"controls": [[0.2] * frozen_lake_robot.dof] * 3, "control_interval": 16}))
+    result = rgc_subprocess("render", str(frozen_lake_design), "--terrain", "flat", "-o", "robot.png",
+                            "--video", "gait.gif", "--controls", str(controls), "--width", "96",
+                            "--height", "64", "--fps", "15", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    image = iio.imread(tmp_path / "robot.png")
+    assert image.shape == (64, 96, 3) and image.std() > 1.0  # not a blank frame
+    frames = iio.imread(tmp_path / "gait.gif", index=None)
+    assert len(frames) == 4  # 3 x 16 steps = 0.2 s at 15 fps, plus the first frame
+
+
+def test_render_rejects_a_malformed_controls_file(gl, frozen_lake_design: Path, tmp_path: Path) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"inputs": []}))
+    result = rgc_subprocess("render", str(frozen_lake_design), "-o", "x.png", "--video", "v.gif",
+                            "--controls", str(bad), "--width", "32", "--height", "32", cwd=tmp_path)
+    assert result.returncode == 1 and "'controls' list" in result.stderr
