@@ -14,16 +14,37 @@ import click
 
 @click.command("export")
 @click.argument("design", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("--terrain", "terrain_name", default="flat", show_default=True,
-              help="Shipped terrain name (see `rgc terrains`) or a terrain .toml path.")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Write the MJCF here instead of stdout.")
+@click.option(
+    "--terrain",
+    "terrain_name",
+    default="flat",
+    show_default=True,
+    help="Shipped terrain name (see `rgc terrains`) or a terrain .toml path.",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Write the MJCF here instead of stdout.",
+)
 @click.option("--robot-only", is_flag=True, help="Emit the robot without terrain.")
-@click.option("--placement", type=click.Choice(["bullet", "tight"]), default="bullet", show_default=True,
-              help="Start-pose bounding box: the original's loose capsule AABB, or exact extents.")
+@click.option(
+    "--placement",
+    type=click.Choice(["bullet", "tight"]),
+    default="bullet",
+    show_default=True,
+    help="Start-pose bounding box: the original's loose capsule AABB, or exact extents.",
+)
 @click.option("--allow-invalid", is_flag=True, help="Export even if the design self-collides.")
-def export(design: Path, terrain_name: str, output: Path | None, robot_only: bool, placement: str,
-           allow_invalid: bool) -> None:
+def export(
+    design: Path,
+    terrain_name: str,
+    output: Path | None,
+    robot_only: bool,
+    placement: str,
+    allow_invalid: bool,
+) -> None:
     """Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF."""
     from rgdsl.envs import load_robot
     from rgdsl.mjcf.compile import check_design

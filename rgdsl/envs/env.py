@@ -90,8 +90,14 @@ class RobotEnv(dm_env.Environment):
 
     def observation_spec(self) -> OrderedDict[str, specs.Array]:
         nu = self._nu
-        shapes = {"joint_pos": nu, "joint_vel": nu, "base_pos": 3, "base_quat": 4,
-                  "base_linvel": 3, "base_angvel": 3}
+        shapes = {
+            "joint_pos": nu,
+            "joint_vel": nu,
+            "base_pos": 3,
+            "base_quat": 4,
+            "base_linvel": 3,
+            "base_angvel": 3,
+        }
         return OrderedDict((k, specs.Array((n,), np.float64, name=k)) for k, n in shapes.items())
 
     def action_spec(self) -> specs.Array:

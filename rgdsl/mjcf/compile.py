@@ -49,7 +49,9 @@ def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
         ) from err
 
 
-def check_self_collision(robot: Robot, *, config: ActuatorConfig = ActuatorConfig()) -> list[tuple[int, int]]:
+def check_self_collision(
+    robot: Robot, *, config: ActuatorConfig = ActuatorConfig()
+) -> list[tuple[int, int]]:
     """Link pairs (i < j) whose geoms interpenetrate at the start pose, with no terrain.
 
     Contacts MuJoCo filters (geoms in one rigid body, parent and child bodies) never count,
@@ -64,20 +66,27 @@ def check_self_collision(robot: Robot, *, config: ActuatorConfig = ActuatorConfi
     for contact in data.contact[: data.ncon]:
         if contact.dist >= -SELF_PENETRATION_TOLERANCE:
             continue
-        a = names.link_of_geom_name(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom1) or "")
-        b = names.link_of_geom_name(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom2) or "")
+        a = names.link_of_geom_name(
+            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom1) or ""
+        )
+        b = names.link_of_geom_name(
+            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom2) or ""
+        )
         if a is not None and b is not None:
             pairs.add((min(a, b), max(a, b)))
     return sorted(pairs)
 
 
-def check_design(robot: Robot, *, config: ActuatorConfig = ActuatorConfig()) -> InvalidDesign | None:
+def check_design(
+    robot: Robot, *, config: ActuatorConfig = ActuatorConfig()
+) -> InvalidDesign | None:
     """Why ``robot`` must not be simulated, or ``None`` when it may be."""
     pairs = check_self_collision(robot, config=config)
     if not pairs:
         return None
     shown = ", ".join(
-        f"link {a} ({robot.links[a].symbol}) with link {b} ({robot.links[b].symbol})" for a, b in pairs[:4]
+        f"link {a} ({robot.links[a].symbol}) with link {b} ({robot.links[b].symbol})"
+        for a, b in pairs[:4]
     )
     more = f" and {len(pairs) - 4} more pairs" if len(pairs) > 4 else ""
     return InvalidDesign(

@@ -5,10 +5,10 @@ from __future__ import annotations
 __all__ = [
     "CONDIM",
     "GRAVITY",
+    "ROLLING_FRICTION",
     "SELF_PENETRATION_TOLERANCE",
     "TIMESTEP",
     "TORSIONAL_FRICTION",
-    "ROLLING_FRICTION",
 ]
 
 #: One fixed step of 1/240 s, one substep (the original's default).

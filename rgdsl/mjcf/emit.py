@@ -84,7 +84,9 @@ def to_xml_string(
     return to_spec(robot, terrain, config=config, placement=placement).to_xml()
 
 
-def link_poses(robot: Robot) -> tuple[tuple[int, ...], list[tuple[Vec3, Quat]], dict[int, tuple[Vec3, Quat]]]:
+def link_poses(
+    robot: Robot,
+) -> tuple[tuple[int, ...], list[tuple[Vec3, Quat]], dict[int, tuple[Vec3, Quat]]]:
     """Rigid groups, each link's pose in its body frame, and each body's pose in its parent body.
 
     Returns ``(groups, in_body, body_pose)``: ``groups[i]`` is link i's group root,
@@ -148,7 +150,9 @@ def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.visual.headlight.ambient = (0.35, 0.35, 0.35)
     spec.visual.headlight.diffuse = (0.5, 0.5, 0.5)
-    spec.worldbody.add_light(name="sun", pos=(0.0, 0.0, 4.0), dir=(0.3, 0.2, -1.0), castshadow=False)
+    spec.worldbody.add_light(
+        name="sun", pos=(0.0, 0.0, 4.0), dir=(0.3, 0.2, -1.0), castshadow=False
+    )
     groups, in_body, body_pose = link_poses(robot)
     bodies: dict[int, mujoco.MjsBody] = {}
     for link in robot.links:
@@ -166,7 +170,9 @@ def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
             bodies[group] = body
         _add_geom(bodies[group], link, *in_body[link.index])
     for group, body in bodies.items():
-        parts = [(link, *in_body[link.index]) for link in robot.links if groups[link.index] == group]
+        parts = [
+            (link, *in_body[link.index]) for link in robot.links if groups[link.index] == group
+        ]
         mass, com, full = composite_inertia(parts)
         body.explicitinertial = True
         body.mass = mass
@@ -199,7 +205,11 @@ def _add_geom(body: mujoco.MjsBody, link: Link, pos: Vec3, quat: Quat) -> None:
     axis = quat_rotate(quat, (0.5 * link.length, 0.0, 0.0))
     start = (pos[0] - axis[0], pos[1] - axis[1], pos[2] - axis[2])
     end = (pos[0] + axis[0], pos[1] + axis[1], pos[2] + axis[2])
-    shape = mujoco.mjtGeom.mjGEOM_CYLINDER if link.shape == "cylinder" else mujoco.mjtGeom.mjGEOM_CAPSULE
+    shape = (
+        mujoco.mjtGeom.mjGEOM_CYLINDER
+        if link.shape == "cylinder"
+        else mujoco.mjtGeom.mjGEOM_CAPSULE
+    )
     geom = body.add_geom(
         name=names.geom_name(link.index),
         type=shape,

@@ -72,9 +72,7 @@ def quat_rotate(q: Quat, v: Vec3) -> Vec3:
     return (x, y, z)
 
 
-def transform_compose(
-    pos_a: Vec3, quat_a: Quat, pos_b: Vec3, quat_b: Quat
-) -> tuple[Vec3, Quat]:
+def transform_compose(pos_a: Vec3, quat_a: Quat, pos_b: Vec3, quat_b: Quat) -> tuple[Vec3, Quat]:
     """Pose of frame b given in frame a, expressed in a's parent: (p_a + R_a p_b, q_a q_b)."""
     r = quat_rotate(quat_a, pos_b)
     return (pos_a[0] + r[0], pos_a[1] + r[1], pos_a[2] + r[2]), quat_mul(quat_a, quat_b)

@@ -41,8 +41,8 @@ __all__ = [
 GL_BACKENDS: tuple[str, ...] = ("egl", "osmesa")
 _PROBE = (
     "import mujoco\n"
-    "m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><light pos=\"0 0 3\"/>"
-    "<geom type=\"sphere\" size=\"0.5\"/></worldbody></mujoco>')\n"
+    'm = mujoco.MjModel.from_xml_string(\'<mujoco><worldbody><light pos="0 0 3"/>'
+    '<geom type="sphere" size="0.5"/></worldbody></mujoco>\')\n'
     "r = mujoco.Renderer(m, 32, 32); d = mujoco.MjData(m); mujoco.mj_forward(m, d)\n"
     "r.update_scene(d); assert r.render().max() > 0\n"
 )
@@ -55,7 +55,9 @@ class RenderUnavailable(RgError, RuntimeError):
 def _probe(backend: str) -> bool:
     env = {**os.environ, "MUJOCO_GL": backend, "PYOPENGL_PLATFORM": backend}
     try:
-        result = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True, timeout=60)
+        result = subprocess.run(
+            [sys.executable, "-c", _PROBE], env=env, capture_output=True, timeout=60
+        )
     except (OSError, subprocess.TimeoutExpired):
         return False
     return result.returncode == 0
@@ -94,7 +96,9 @@ class RenderConfig:
         fps: int = 30,
     ) -> None:
         if width < 1 or height < 1 or fps < 1:
-            raise ConfigError(f"width, height and fps must be positive, got {width}x{height} @ {fps}")
+            raise ConfigError(
+                f"width, height and fps must be positive, got {width}x{height} @ {fps}"
+            )
         self.width, self.height, self.fps = width, height, fps
         self.distance, self.azimuth, self.elevation = distance, azimuth, elevation
 
@@ -110,7 +114,8 @@ def _renderer(model: mujoco.MjModel, config: RenderConfig) -> mujoco.Renderer:
         backend = os.environ.get("MUJOCO_GL", "<unset>")
         raise RenderUnavailable(
             f"cannot create an offscreen renderer (MUJOCO_GL={backend}): {err}. Set MUJOCO_GL=egl "
-            f"or osmesa before importing mujoco, with libegl1/libgl1-mesa-dri or libosmesa6 installed."
+            f"or osmesa before importing mujoco, with libegl1 + libgl1-mesa-dri or libosmesa6 "
+            f"installed."
         ) from err
 
 
@@ -193,7 +198,9 @@ def write_video(path: str | Path, frames: Sequence[np.ndarray], fps: int) -> Non
         try:
             import imageio_ffmpeg  # noqa: F401
         except ImportError as err:
-            raise ConfigError("writing .mp4 needs imageio-ffmpeg (pip install imageio-ffmpeg); or use .gif") from err
+            raise ConfigError(
+                "writing .mp4 needs imageio-ffmpeg (pip install imageio-ffmpeg); or use .gif"
+            ) from err
         import imageio.v2 as iio2
 
         with iio2.get_writer(str(path), fps=fps, codec="libx264", macro_block_size=8) as writer:

@@ -29,7 +29,8 @@ def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
     color = top["color"]
     seed = top["seed"]
     boxes = [
-        Box(b["name"], b["center"], b["half_extents"], b["color"] or color) for b in sections.get("box", [])
+        Box(b["name"], b["center"], b["half_extents"], b["color"] or color)
+        for b in sections.get("box", [])
     ]
     # Generated boxes are drawn a shade darker than the plain ones so they stand out.
     shade = (color[0] * 0.8, color[1] * 0.8, color[2] * 0.8, color[3])
@@ -40,7 +41,8 @@ def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
 
 
 def _ridges(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
-    """RidgedTerrainTask: ridge i at x = N(x_mean, x_std) + i·spacing, top top_first + i·top_step."""
+    """RidgedTerrainTask: ridge i at x = N(x_mean, x_std) + i·spacing, top at
+    top_first + i·top_step."""
     rng = np.random.RandomState(seed)
     hx, hy, hz = p["half_extents"]
     out = []
@@ -51,18 +53,36 @@ def _ridges(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
     return out
 
 
-def _platforms(starts: list[float], ends: list[float], tops: list[float], p: dict[str, Any], color: tuple, stem: str) -> list[Box]:
+def _platforms(
+    starts: list[float],
+    ends: list[float],
+    tops: list[float],
+    p: dict[str, Any],
+    color: tuple,
+    stem: str,
+) -> list[Box]:
     out = []
     for i, (a, b, top) in enumerate(zip(starts, ends, tops, strict=True)):
         half = 0.5 * (b - a)
-        out.append(Box(f"{stem}{i}", (0.5 * (a + b), 0.0, top - p["half_height"]), (half, p["half_width"], p["half_height"]), color))
+        out.append(
+            Box(
+                f"{stem}{i}",
+                (0.5 * (a + b), 0.0, top - p["half_height"]),
+                (half, p["half_width"], p["half_height"]),
+                color,
+            )
+        )
     return out
 
 
 def _gaps(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
     """GapTerrainTask: jittered gaps of growing width; platform i's top is N(0, i·top_std_step)."""
     n = p["count"]
-    centres = p["first_center"] + p["spacing"] * np.arange(n) + np.random.RandomState(seed).normal(0.0, p["center_std"], n)
+    centres = (
+        p["first_center"]
+        + p["spacing"] * np.arange(n)
+        + np.random.RandomState(seed).normal(0.0, p["center_std"], n)
+    )
     widths = np.linspace(p["width_min"], p["width_max"], n)
     starts = [p["x_min"], *(float(c + w / 2) for c, w in zip(centres, widths, strict=True))]
     ends = [*(float(c - w / 2) for c, w in zip(centres, widths, strict=True)), p["x_max"]]
@@ -74,7 +94,11 @@ def _gaps(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
 def _steps(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
     """SteppedTerrainTask: jittered step edges; the top height is a random walk."""
     n = p["count"]
-    edges = p["first_edge"] + p["spacing"] * np.arange(n) + np.random.RandomState(seed).normal(0.0, p["edge_std"], n)
+    edges = (
+        p["first_edge"]
+        + p["spacing"] * np.arange(n)
+        + np.random.RandomState(seed).normal(0.0, p["edge_std"], n)
+    )
     starts = [p["x_min"], *(float(e) for e in edges)]
     ends = [*(float(e) for e in edges), p["x_max"]]
     walk = np.random.RandomState(seed)

@@ -126,7 +126,11 @@ SCHEMA: dict[str, dict[str, tuple[str, Any, str]]] = {
         "first_edge": ("float", REQUIRED, "mean x of edge 0"),
         "spacing": ("float", REQUIRED, "x step between edge means"),
         "edge_std": ("float", REQUIRED, "std of each edge's jitter"),
-        "rise_std_step": ("float", REQUIRED, "after platform i the top moves by N(0, min(i * rise_std_step, rise_std_max))"),
+        "rise_std_step": (
+            "float",
+            REQUIRED,
+            "after platform i the top moves by N(0, min(i * rise_std_step, rise_std_max))",
+        ),
         "rise_std_max": ("float", REQUIRED, "cap of the rise std"),
         "half_height": ("float", REQUIRED, "platform half height"),
         "half_width": ("float", REQUIRED, "platform half width along y"),
@@ -191,7 +195,9 @@ class _Checker:
         self.locator = _Locator(text)
         self.diagnostics: list[Diagnostic] = []
 
-    def error(self, code: str, message: str, table: str, index: int, key: str | None, help: str) -> None:
+    def error(
+        self, code: str, message: str, table: str, index: int, key: str | None, help: str
+    ) -> None:
         line = self.locator.line(table, index, key)
         self.diagnostics.append(
             Diagnostic(code, Severity.ERROR, message, Span(self.path, line, 1), help=help)
@@ -209,22 +215,40 @@ class _Checker:
                 if table == "" and isinstance(value, dict | list):
                     continue  # sections are checked by the caller
                 choices = ", ".join(schema)
-                self.error(CODE_UNKNOWN, f"unknown key {key!r} in {where}", table, index, key,
-                           f"the keys allowed here are: {choices}")
+                self.error(
+                    CODE_UNKNOWN,
+                    f"unknown key {key!r} in {where}",
+                    table,
+                    index,
+                    key,
+                    f"the keys allowed here are: {choices}",
+                )
                 continue
             kind, _, doc = schema[key]
             converted = _convert(kind, value)
             if converted is None:
-                self.error(CODE_TYPE, f"{key!r} in {where} must be {_KIND_TEXT[kind]}, got {value!r}",
-                           table, index, key, f"{key} is {doc}")
+                self.error(
+                    CODE_TYPE,
+                    f"{key!r} in {where} must be {_KIND_TEXT[kind]}, got {value!r}",
+                    table,
+                    index,
+                    key,
+                    f"{key} is {doc}",
+                )
                 continue
             out[key] = converted
         for key, (_, default, doc) in schema.items():
             if key in out or key in values:  # present (a wrong type was already reported)
                 continue
             if default is REQUIRED:
-                self.error(CODE_MISSING, f"missing key {key!r} in {where}", table, index, None,
-                           f"add `{key} = ...`: {doc}")
+                self.error(
+                    CODE_MISSING,
+                    f"missing key {key!r} in {where}",
+                    table,
+                    index,
+                    None,
+                    f"add `{key} = ...`: {doc}",
+                )
             else:
                 out[key] = default
         return out
@@ -279,8 +303,13 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
     except tomllib.TOMLDecodeError as err:
         match = re.search(r"line (\d+), column (\d+)", str(err))
         span = Span(path, int(match.group(1)), int(match.group(2))) if match else Span(path, 1, 1)
-        diag = Diagnostic(CODE_SYNTAX, Severity.ERROR, f"not valid TOML: {err}", span,
-                          help="see docs/terrains.md for the format")
+        diag = Diagnostic(
+            CODE_SYNTAX,
+            Severity.ERROR,
+            f"not valid TOML: {err}",
+            span,
+            help="see docs/terrains.md for the format",
+        )
         raise TerrainError(str(diag), [diag]) from err
     checker = _Checker(text, path)
     top = checker.section("", 0, data)
@@ -290,17 +319,28 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
             continue
         if key in _ARRAY_TABLES:
             if not isinstance(value, list):
-                checker.error(CODE_TYPE, f"{key!r} must be an array of tables, written [[{key}]]",
-                              "", 0, key, f"write each entry as a [[{key}]] section")
+                checker.error(
+                    CODE_TYPE,
+                    f"{key!r} must be an array of tables, written [[{key}]]",
+                    "",
+                    0,
+                    key,
+                    f"write each entry as a [[{key}]] section",
+                )
                 continue
             sections[key] = [checker.section(key, i, v) for i, v in enumerate(value)]
         elif key in SCHEMA and isinstance(value, dict):
             sections[key] = checker.section(key, 0, value)
         else:
             known = ", ".join(f"[{s}]" for s in SCHEMA if s and s not in _ARRAY_TABLES)
-            checker.error(CODE_UNKNOWN, f"unknown section or key {key!r}", key if isinstance(value, dict) else "",
-                          0, None if isinstance(value, dict) else key,
-                          f"top-level keys: {', '.join(SCHEMA[''])}; sections: [[box]], {known}")
+            checker.error(
+                CODE_UNKNOWN,
+                f"unknown section or key {key!r}",
+                key if isinstance(value, dict) else "",
+                0,
+                None if isinstance(value, dict) else key,
+                f"top-level keys: {', '.join(SCHEMA[''])}; sections: [[box]], {known}",
+            )
     _check_values(checker, top, sections)
     if checker.diagnostics:
         first = checker.diagnostics[0]
@@ -312,9 +352,13 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
     names = [b.name for b in boxes]
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
-        diag = Diagnostic(CODE_VALUE, Severity.ERROR, f"box names must be unique; repeated: {', '.join(duplicates)}",
-                          Span(path, checker.locator.line("box", 0, "name"), 1),
-                          help="rename the [[box]] entries (generated boxes are named ridge0, gap_platform0, ...)")
+        diag = Diagnostic(
+            CODE_VALUE,
+            Severity.ERROR,
+            f"box names must be unique; repeated: {', '.join(duplicates)}",
+            Span(path, checker.locator.line("box", 0, "name"), 1),
+            help="rename the [[box]] entries (generated boxes are ridge0, gap_platform0, ...)",
+        )
         raise TerrainError(str(diag), [diag])
     control = sections.get("control", {})
     return Terrain(
@@ -332,28 +376,53 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
 def _check_values(checker: _Checker, top: dict[str, Any], sections: dict[str, Any]) -> None:
     """Range checks that the types alone do not catch."""
     if isinstance(top.get("friction"), float) and top["friction"] < 0:
-        checker.error(CODE_VALUE, "friction must be non-negative", "", 0, "friction", "use e.g. 0.5")
+        checker.error(
+            CODE_VALUE, "friction must be non-negative", "", 0, "friction", "use e.g. 0.5"
+        )
     if isinstance(top.get("seed"), int) and not 0 <= top["seed"] < 2**32:
-        checker.error(CODE_VALUE, "seed must be in [0, 2**32)", "", 0, "seed", "numpy's RandomState range")
+        checker.error(
+            CODE_VALUE, "seed must be in [0, 2**32)", "", 0, "seed", "numpy's RandomState range"
+        )
     horizon = sections.get("control", {}).get("horizon")
     if horizon is not None and horizon < 1:
-        checker.error(CODE_VALUE, "horizon must be at least 1", "control", 0, "horizon", "the wall task uses 32")
+        checker.error(
+            CODE_VALUE,
+            "horizon must be at least 1",
+            "control",
+            0,
+            "horizon",
+            "the wall task uses 32",
+        )
     for index, box in enumerate(sections.get("box", [])):
         half = box.get("half_extents")
         if isinstance(half, tuple) and not all(h > 0 for h in half):
-            checker.error(CODE_VALUE, "half_extents must all be positive", "box", index, "half_extents",
-                          "a box of half extents [20, 10, 1] is a 40 x 20 x 2 m slab")
+            checker.error(
+                CODE_VALUE,
+                "half_extents must all be positive",
+                "box",
+                index,
+                "half_extents",
+                "a box of half extents [20, 10, 1] is a 40 x 20 x 2 m slab",
+            )
     for table in GENERATORS:
         params = sections.get(table)
         if not params:
             continue
         if isinstance(params.get("count"), int) and params["count"] < 0:
-            checker.error(CODE_VALUE, "count must be non-negative", table, 0, "count", "use 0 for none")
+            checker.error(
+                CODE_VALUE, "count must be non-negative", table, 0, "count", "use 0 for none"
+            )
         for key, value in params.items():
-            if (key.endswith("std") or key.startswith("half") or key == "spacing") and isinstance(value, float) and value < 0:
+            if (
+                (key.endswith("std") or key.startswith("half") or key == "spacing")
+                and isinstance(value, float)
+                and value < 0
+            ):
                 checker.error(CODE_VALUE, f"{key} must be non-negative", table, 0, key, "")
             if key == "half_extents" and isinstance(value, tuple) and not all(h > 0 for h in value):
                 checker.error(CODE_VALUE, "half_extents must all be positive", table, 0, key, "")
-        if table in ("gaps", "steps") and all(isinstance(params.get(k), float) for k in ("x_min", "x_max")):
+        if table in ("gaps", "steps") and all(
+            isinstance(params.get(k), float) for k in ("x_min", "x_max")
+        ):
             if params["x_min"] >= params["x_max"]:
                 checker.error(CODE_VALUE, "x_min must be below x_max", table, 0, "x_max", "")

@@ -11,7 +11,6 @@ from pathlib import Path
 import mujoco
 import pytest
 from click.testing import CliRunner
-
 from rgdsl.cli.main import main
 
 
@@ -23,7 +22,14 @@ def test_terrains_lists_names_with_descriptions() -> None:
     result = run("terrains")
     assert result.exit_code == 0
     lines = result.output.splitlines()
-    assert [line.split()[0] for line in lines] == ["flat", "frozen_lake", "gap", "ridged", "stepped", "wall"]
+    assert [line.split()[0] for line in lines] == [
+        "flat",
+        "frozen_lake",
+        "gap",
+        "ridged",
+        "stepped",
+        "wall",
+    ]
     assert "horizon 32" in lines[-1]
 
 
@@ -61,18 +67,44 @@ def gl() -> None:
 
 def rgc_subprocess(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
-    return subprocess.run([sys.executable, "-m", "rgdsl.cli.main", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=240)
+    return subprocess.run(
+        [sys.executable, "-m", "rgdsl.cli.main", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
 
 
-def test_render_writes_an_image_and_a_gif_of_a_control_sequence(gl, frozen_lake_design: Path, tmp_path: Path, frozen_lake_robot) -> None:
+def test_render_writes_an_image_and_a_gif_of_a_control_sequence(
+    gl, frozen_lake_design: Path, tmp_path: Path, frozen_lake_robot
+) -> None:
     import imageio.v3 as iio
 
     controls = tmp_path / "result.json"
-    controls.write_text(json.dumps({"controls": [[0.2] * frozen_lake_robot.dof] * 3, "control_interval": 16}))
-    result = rgc_subprocess("render", str(frozen_lake_design), "--terrain", "flat", "-o", "robot.png",
-                            "--video", "gait.gif", "--controls", str(controls), "--width", "96",
-                            "--height", "64", "--fps", "15", cwd=tmp_path)
+    controls.write_text(
+        json.dumps({"controls": [[0.2] * frozen_lake_robot.dof] * 3, "control_interval": 16})
+    )
+    result = rgc_subprocess(
+        "render",
+        str(frozen_lake_design),
+        "--terrain",
+        "flat",
+        "-o",
+        "robot.png",
+        "--video",
+        "gait.gif",
+        "--controls",
+        str(controls),
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--fps",
+        "15",
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     image = iio.imread(tmp_path / "robot.png")
     assert image.shape == (64, 96, 3) and image.std() > 1.0  # not a blank frame
@@ -80,9 +112,24 @@ def test_render_writes_an_image_and_a_gif_of_a_control_sequence(gl, frozen_lake_
     assert len(frames) == 4  # 3 x 16 steps = 0.2 s at 15 fps, plus the first frame
 
 
-def test_render_rejects_a_malformed_controls_file(gl, frozen_lake_design: Path, tmp_path: Path) -> None:
+def test_render_rejects_a_malformed_controls_file(
+    gl, frozen_lake_design: Path, tmp_path: Path
+) -> None:
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"inputs": []}))
-    result = rgc_subprocess("render", str(frozen_lake_design), "-o", "x.png", "--video", "v.gif",
-                            "--controls", str(bad), "--width", "32", "--height", "32", cwd=tmp_path)
+    result = rgc_subprocess(
+        "render",
+        str(frozen_lake_design),
+        "-o",
+        "x.png",
+        "--video",
+        "v.gif",
+        "--controls",
+        str(bad),
+        "--width",
+        "32",
+        "--height",
+        "32",
+        cwd=tmp_path,
+    )
     assert result.returncode == 1 and "'controls' list" in result.stderr

@@ -38,7 +38,9 @@ def test_random_complete_designs_emit_deterministically_and_compile(standard_gra
         if not is_complete(G):
             continue
         robot = build_robot(G)
-        assert to_xml_string(robot) == to_xml_string(build_robot(replay(standard_grammar, derivation)))
+        assert to_xml_string(robot) == to_xml_string(
+            build_robot(replay(standard_grammar, derivation))
+        )
         if check_design(robot) is None:
             model = compile_model(robot, load_terrain("flat"), validate=False)
             assert model.nu == robot.dof

@@ -48,7 +48,9 @@ def test_fixed_joints_merge_into_their_parents_body(quadruped) -> None:
     assert model.nbody == 1 + len(set(groups))
     for link in quadruped.links:
         body = model.geom_bodyid[geom_id(model, link.index)]
-        assert mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body) == f"link{groups[link.index]}"
+        assert (
+            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body) == f"link{groups[link.index]}"
+        )
     assert groups[1] == groups[2] == 0 and groups[6] == groups[7] == 3
 
 
@@ -84,8 +86,16 @@ def test_single_link_inertia_is_the_bullet_box_approximation(quadruped) -> None:
     lower_leg = quadruped.links[8]
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "link8")
     m, r, length = 0.1, 0.025, 0.1
-    assert link_inertia(lower_leg) == pytest.approx((2 / 3 * m * r * r, m * ((length + 2 * r) ** 2 + 4 * r * r) / 12, m * ((length + 2 * r) ** 2 + 4 * r * r) / 12))
-    assert sorted(model.body_inertia[body]) == pytest.approx(sorted(link_inertia(lower_leg)), rel=1e-5)
+    assert link_inertia(lower_leg) == pytest.approx(
+        (
+            2 / 3 * m * r * r,
+            m * ((length + 2 * r) ** 2 + 4 * r * r) / 12,
+            m * ((length + 2 * r) ** 2 + 4 * r * r) / 12,
+        )
+    )
+    assert sorted(model.body_inertia[body]) == pytest.approx(
+        sorted(link_inertia(lower_leg)), rel=1e-5
+    )
 
 
 def test_hinge_axes_are_the_links_axes_in_the_child_frame(quadruped) -> None:
@@ -161,7 +171,9 @@ def test_actuator_gains_are_configurable(quadruped) -> None:
 
 
 def test_velocity_joints_get_a_velocity_servo_scaled_by_five() -> None:
-    wheel = robots.link(1, 0, kind="wheel", control="velocity", shape="cylinder", length=0.05, radius=0.1)
+    wheel = robots.link(
+        1, 0, kind="wheel", control="velocity", shape="cylinder", length=0.05, radius=0.1
+    )
     robot = robots.Robot((robots.link(0, -1, kind="body", density=3.0), wheel))
     model = compile_model(robot)
     assert model.actuator_gainprm[0, 0] == pytest.approx(5 * ActuatorConfig().kv)
@@ -180,7 +192,9 @@ def contact_friction(terrain_name: str, robot) -> float:
 
 
 @pytest.mark.parametrize(("terrain", "mu"), [("flat", 0.45), ("frozen_lake", 0.045)])
-def test_robot_terrain_friction_is_the_originals_product(quadruped, terrain: str, mu: float) -> None:
+def test_robot_terrain_friction_is_the_originals_product(
+    quadruped, terrain: str, mu: float
+) -> None:
     assert contact_friction(terrain, quadruped) == pytest.approx(mu)
 
 
@@ -192,7 +206,11 @@ def test_links_of_different_friction_get_explicit_pairs_with_each_product(quadru
     robot = robots.Robot(tuple(links))
     model = compile_model(robot, load_terrain("flat"))
     assert model.npair == len(robot.links)
-    pair = [p for p in range(model.npair) if geom_id(model, 8) in (model.pair_geom1[p], model.pair_geom2[p])][0]
+    pair = next(
+        p
+        for p in range(model.npair)
+        if geom_id(model, 8) in (model.pair_geom1[p], model.pair_geom2[p])
+    )
     assert model.pair_friction[pair, 0] == pytest.approx(0.25)
 
 
@@ -200,7 +218,9 @@ def test_a_partial_design_is_refused_with_the_link_named() -> None:
     from dataclasses import replace
 
     quad = robots.quadruped()
-    broken = robots.Robot((*quad.links[:4], replace(quad.links[4], joint_type="none"), *quad.links[5:]))
+    broken = robots.Robot(
+        (*quad.links[:4], replace(quad.links[4], joint_type="none"), *quad.links[5:])
+    )
     with pytest.raises(MjcfCompileError, match=r"link 4 .*'none'"):
         to_spec(broken)
 

@@ -19,7 +19,14 @@ def env(quadruped):
 def test_specs_describe_joint_targets_and_proprioception(env, quadruped) -> None:
     assert env.action_spec().shape == (quadruped.dof,)
     spec = env.observation_spec()
-    assert list(spec) == ["joint_pos", "joint_vel", "base_pos", "base_quat", "base_linvel", "base_angvel"]
+    assert list(spec) == [
+        "joint_pos",
+        "joint_vel",
+        "base_pos",
+        "base_quat",
+        "base_linvel",
+        "base_angvel",
+    ]
     first = env.reset()
     assert first.first()
     for name, array_spec in spec.items():

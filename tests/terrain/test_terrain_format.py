@@ -64,7 +64,7 @@ def test_toml_syntax_errors_carry_the_line() -> None:
 
 
 def test_all_problems_are_reported_together() -> None:
-    found = errors('friction = -1\nseed = 1.5\n')
+    found = errors("friction = -1\nseed = 1.5\n")
     codes = sorted(d.code for d in found)
     assert codes == ["RG503", "RG504", "RG505"]  # no description, seed not an integer, friction < 0
 
