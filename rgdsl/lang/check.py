@@ -58,7 +58,8 @@ def required(rule: Rule) -> set[str]:
 def consumed(rule: Rule) -> set[str]:
     """Symbols the rule can remove: required ones, plus connectors for symbol-less deletions."""
     out = required(rule)
-    if any(e.symbol is None and e.name is None for e in rule.lhs_edges):
+    preserved = {e.name for e in rule.rhs_edges if e.name is not None}
+    if any(e.symbol is None and e.name not in preserved for e in rule.lhs_edges):
         out.add(CONNECTOR)
     return out
 

@@ -358,8 +358,11 @@ class _Lowering:
         return name
 
     # ---- references inside rules -------------------------------------------------------
-    def pattern_symbol(self, name: ast.Name, kind: Kind) -> tuple[bool, str | None]:
-        """A symbol a left-hand node or edge requires; ``(ok, symbol)``."""
+    def pattern_symbol(
+        self, name: ast.Name, kind: Kind, *, label: bool = False
+    ) -> tuple[bool, str | None]:
+        """A symbol a left-hand node or edge requires (or, ``label``, a right-hand label
+        names); ``(ok, symbol)``."""
         text = name.text
         if text in self.type_decls:
             decl = self.type_decls[text]
@@ -374,7 +377,7 @@ class _Lowering:
             return False, None
         sym = self.symbols.get(text)
         if sym is None:
-            self.unknown_symbol(name, kind, allow_types=False)
+            self.unknown_symbol(name, kind, allow_types=label)
             return False, None
         self.used_symbols.add(text)
         if sym.kind != kind:
@@ -406,7 +409,7 @@ class _Lowering:
                 return None
             assert isinstance(comp.attrs, LinkAttrs)
             return NodeLabel(comp.symbol, comp.attrs, type_name=text)
-        ok, sym = self.pattern_symbol(name, "node")
+        ok, sym = self.pattern_symbol(name, "node", label=True)
         if not ok or sym is None:
             return None
         return NodeLabel(sym, LinkAttrs()) if self.symbols[sym].terminal else NodeLabel(sym)
@@ -429,7 +432,7 @@ class _Lowering:
                 return None
             assert isinstance(comp.attrs, JointAttrs)
             return EdgeLabel(comp.symbol, comp.attrs, type_name=text)
-        ok, sym = self.pattern_symbol(name, "edge")
+        ok, sym = self.pattern_symbol(name, "edge", label=True)
         if not ok or sym is None:
             return None
         return EdgeLabel(sym, JointAttrs()) if self.symbols[sym].terminal else EdgeLabel(sym)

@@ -237,7 +237,6 @@ _STATEMENT_KEYWORDS_TERMINAL = frozenset({"terminal"})
 _TYPE_KEYWORDS = frozenset({"link", "joint"})
 _EXPECTS_NAME = frozenset(
     {"terminal", "node", "edge", ":", "=>", ",", "from", "start", "grammar", "rule", "as"}
-    | _TYPE_KEYWORDS
 )
 _SCAN = re.compile(r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[^\sA-Za-z_#]+")
 
@@ -247,6 +246,7 @@ def _chunk_starts(text: str) -> list[int]:
     starts = [0]
     depth = 0
     prev = ""
+    expects_name = False  # does the previous token call for a name (so `link` is a name)?
     for m in _SCAN.finditer(text):
         tok = m.group()
         if tok.startswith("#"):
@@ -257,7 +257,8 @@ def _chunk_starts(text: str) -> list[int]:
         elif tok in _STATEMENT_KEYWORDS:
             split = not (tok in ("node", "edge") and prev == "terminal")
         elif tok in _TYPE_KEYWORDS:
-            split = depth == 0 and prev not in _EXPECTS_NAME
+            split = depth == 0 and not expects_name
+        expects_name = tok in _EXPECTS_NAME or (tok in _TYPE_KEYWORDS and split)
         if split:
             depth = 0
             if m.start() > starts[-1]:
@@ -270,9 +271,11 @@ def _chunk_starts(text: str) -> list[int]:
     return starts
 
 
-def _position(text: str, offset: int) -> tuple[int, int]:
-    line = text.count("\n", 0, offset) + 1
-    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+def _ends_unfinished(err: UnexpectedInput) -> bool:
+    """Did parsing stop at the end of the chunk (an unfinished statement)?"""
+    return err.__class__.__name__ == "UnexpectedEOF" or (
+        getattr(getattr(err, "token", None), "type", None) == "$END"
+    )
 
 
 def _collect_errors(text: str, path: str) -> list[Diagnostic]:
@@ -282,6 +285,7 @@ def _collect_errors(text: str, path: str) -> list[Diagnostic]:
     bounds = list(zip(starts, [*starts[1:], len(text)], strict=True))
     diags: list[Diagnostic] = []
     line0, col0, at = 1, 1, 0
+    previous_unfinished = False
     for index, (begin, end) in enumerate(bounds):
         # Track the (line, column) of `begin` incrementally: O(len(text)) overall.
         line0 += text.count("\n", at, begin)
@@ -289,9 +293,15 @@ def _collect_errors(text: str, path: str) -> list[Diagnostic]:
         col0 = begin - nl if nl >= 0 else col0 + (begin - at)
         at = begin
         chunk = text[begin:end]
+        soft = text.startswith(("link", "joint"), begin)
         try:
             parser.parse(chunk)
         except UnexpectedInput as err:
+            if soft and previous_unfinished:
+                # `rule r: a link` cuts before `link`; its own error would only repeat that one.
+                previous_unfinished = _ends_unfinished(err)
+                continue
+            previous_unfinished = _ends_unfinished(err)
             next_word = None
             if index + 1 < len(bounds):
                 m = _SCAN.match(text, end)
@@ -312,6 +322,8 @@ def _collect_errors(text: str, path: str) -> list[Diagnostic]:
                     )
                 )
                 break
+        else:
+            previous_unfinished = False
     if not diags:  # the whole file failed but no chunk did: report the whole-file error
         try:
             parser.parse(text)

@@ -249,14 +249,10 @@ def describe_syntax_error(
     code = classify(err)
     if code is not None:
         entry = _CATALOGUE[code]
-        return Diagnostic(
-            code,
-            Severity.ERROR,
-            entry.message + where,
-            span,
-            help=entry.help,
-            notes=(expected,) if expected else (),
-        )
+        notes = [expected] if expected else []
+        if where:
+            notes.append(f"the statement is cut short by '{cut_by}'")
+        return Diagnostic(code, Severity.ERROR, entry.message, span, help=entry.help, notes=tuple(notes))
     if at_end:
         message = (
             f"unexpected '{cut_by}': the statement before it is unfinished"
@@ -278,7 +274,7 @@ def describe_syntax_error(
     return Diagnostic(
         "RG100",
         Severity.ERROR,
-        f"unexpected {token_description(tok.type)} '{tok}'"
+        f"unexpected {token_description(tok.type).removeprefix('a ')} '{tok}'"
         if tok.type in ("NAME", "NUMBER")
         else f"unexpected {token_description(tok.type)}",
         end,

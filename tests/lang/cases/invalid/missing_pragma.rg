@@ -1,0 +1,5 @@
+grammar g
+start s
+node s
+terminal node link
+rule r: s => link
