@@ -48,6 +48,7 @@ _ORIGIN: Vec3 = (0.0, 0.0, 0.0)
 #: contype / conaffinity bits: robot geoms collide with each other and with terrain geoms.
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 1, 1
 MODEL_NAME = "rgdsl_robot"
+_CONTACT = {"condim": CONDIM, "torsional": TORSIONAL_FRICTION, "rolling": ROLLING_FRICTION}
 
 
 def to_spec(
@@ -250,10 +251,10 @@ def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:
 
     frictions = sorted({link.friction for link in robot.links})
     if len(frictions) == 1:
-        add_terrain(spec, terrain, link_friction=frictions[0])
+        add_terrain(spec, terrain, link_friction=frictions[0], **_CONTACT)
         return
     # Links disagree: one explicit contact pair per (link, terrain geom) carries each product.
-    add_terrain(spec, terrain, link_friction=None, collide=False)
+    add_terrain(spec, terrain, link_friction=None, collide=False, **_CONTACT)
     for link in robot.links:
         for box in terrain.boxes:
             mu = terrain.friction * link.friction

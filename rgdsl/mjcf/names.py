@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rgdsl.robot.model import Robot
+from rgdsl.terrain.build import TERRAIN_PREFIX
 
 __all__ = [
     "ROOT_JOINT",
@@ -56,7 +57,7 @@ def actuator_name(link: int) -> str:
 
 
 def terrain_geom_name(name: str) -> str:
-    return f"terrain_{name}"
+    return TERRAIN_PREFIX + name
 
 
 def link_of_geom_name(name: str) -> int | None:

@@ -18,10 +18,18 @@ from rgdsl.terrain.format import Box, Terrain
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["TERRAIN_CONAFFINITY", "TERRAIN_CONTYPE", "add_terrain", "generate_boxes"]
+__all__ = [
+    "TERRAIN_CONAFFINITY",
+    "TERRAIN_CONTYPE",
+    "TERRAIN_PREFIX",
+    "add_terrain",
+    "generate_boxes",
+]
 
 #: Terrain geoms collide with robot geoms (contype 1) but not with each other.
 TERRAIN_CONTYPE, TERRAIN_CONAFFINITY = 2, 1
+#: MJCF geom name of a terrain box: this prefix + the box name.
+TERRAIN_PREFIX = "terrain_"
 
 
 def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
@@ -134,6 +142,9 @@ def add_terrain(
     *,
     link_friction: float | None = 0.9,
     collide: bool = True,
+    condim: int = 3,
+    torsional: float = 0.005,
+    rolling: float = 0.0001,
 ) -> None:
     """Add ``terrain``'s boxes to ``spec``'s world body as static geoms named ``terrain_<box>``.
 
@@ -141,24 +152,23 @@ def add_terrain(
     ``link_friction`` given (all robot links share it), every terrain geom gets the product
     ``terrain.friction × link_friction`` and contact priority 1, so MuJoCo uses exactly that
     value for robot–terrain contacts. ``collide=False`` turns the automatic contacts off (the
-    caller then adds explicit ``<pair>``s, e.g. when links differ in friction).
+    caller then adds explicit ``<pair>``s, e.g. when links differ in friction). ``condim``,
+    ``torsional`` and ``rolling`` are the remaining contact parameters (sliding friction only,
+    by default, as in Bullet).
     """
     import mujoco
-
-    from rgdsl.mjcf.constants import CONDIM, ROLLING_FRICTION, TORSIONAL_FRICTION
-    from rgdsl.mjcf.names import terrain_geom_name
 
     mu = terrain.friction if link_friction is None else terrain.friction * link_friction
     for box in terrain.boxes:
         geom = spec.worldbody.add_geom(
-            name=terrain_geom_name(box.name),
+            name=TERRAIN_PREFIX + box.name,
             type=mujoco.mjtGeom.mjGEOM_BOX,
             pos=box.center,
             size=box.half_extents,
             rgba=box.rgba,
         )
-        geom.friction = (mu, TORSIONAL_FRICTION, ROLLING_FRICTION)
-        geom.condim = CONDIM
+        geom.friction = (mu, torsional, rolling)
+        geom.condim = condim
         geom.priority = 1
         geom.contype = TERRAIN_CONTYPE if collide else 0
         geom.conaffinity = TERRAIN_CONAFFINITY if collide else 0
