@@ -51,7 +51,9 @@ def import_dot_cmd(
         sys.exit(1)
     source = grammar_to_rg(
         grammar,
-        comment=f"Imported from {dot_file.name} (original RoboGrammar DOT) by rgc import-dot.",
+        comment=f"Imported from {dot_file.name} (original RoboGrammar DOT) by rgc import-dot.\n"
+        "rN: the rule's index in the original's rule sequences.",
+        rule_indices=True,
     )
     _verify(source, grammar, dot_file)
     if output is None:

@@ -176,13 +176,13 @@ class _Printer:
         self.declared_types = {t.name: t for t in grammar.types}
         # declared type names are reserved up front, so a synthesised name never takes one
         self.taken |= set(self.declared_types)
+        self.candidates: dict[_TypeKey, list[tuple[int, str]]] = {}
         self._name_types()
+        self._assign_names()
 
     # component types -------------------------------------------------------------------------
     def _unique(self, base: str) -> str:
-        base = re.sub(r"[^A-Za-z0-9_]", "_", base) or "t"
-        if not re.match(r"[A-Za-z_]", base):
-            base = f"t_{base}"
+        base = _clean_ident(base)
         name, n = base, 2
         while name in self.taken:
             name, n = f"{base}_{n}", n + 1
@@ -198,13 +198,27 @@ class _Printer:
             name = declared.name
         return _TypeKey(kind, label.symbol, attrs, name)
 
-    def _add_type(self, key: _TypeKey, fallback: str) -> None:
-        if key in self.types:
-            return
-        if key.declared is not None:
-            self.types[key] = key.declared
-        else:
-            self.types[key] = self._unique(fallback)
+    def _add_type(self, key: _TypeKey, primary: str, secondary: str) -> None:
+        """Record candidate names for ``key``; names are given out in :meth:`_assign_names`.
+
+        Every use's ``primary`` name ranks before any ``secondary`` (``RULE_NODE``) one.
+        """
+        self.candidates.setdefault(key, []).extend(((0, primary), (1, secondary)))
+
+    def _assign_names(self) -> None:
+        """Each type, in order of first use, takes its first candidate that is still free.
+
+        So a type first seen under a name that is already taken (``limb_mount_joint`` for a
+        second kind of mount joint) is named after a later use (``fixed_body_joint``) rather
+        than numbered, and is numbered only when every candidate is taken.
+        """
+        for key, names in self.candidates.items():
+            if key.declared is not None:
+                self.types[key] = key.declared
+                continue
+            cleaned = [_clean_ident(n) for _, n in sorted(names, key=lambda c: c[0])]
+            free = [n for n in cleaned if n not in self.taken]
+            self.types[key] = self._unique(free[0] if free else cleaned[0])
 
     def _is_free(self, name: str) -> bool:
         """Whether a rule-local node name can name a type: an identifier that is no symbol."""
@@ -227,7 +241,7 @@ class _Printer:
                     fallback = short
                 else:
                     fallback = f"{short}_{node.name}"
-                self._add_type(self._key("link", label), fallback)
+                self._add_type(self._key("link", label), fallback, f"{short}_{node.name}")
             for edge in rule.rhs_edges:
                 elabel = edge.label
                 if elabel is None or elabel.joint is None or elabel.symbol is None:
@@ -239,7 +253,7 @@ class _Printer:
                     fallback = f"{dst.name}_joint"
                 else:
                     fallback = f"{short}_joint"
-                self._add_type(self._key("joint", elabel), fallback)
+                self._add_type(self._key("joint", elabel), fallback, f"{short}_joint")
 
     def node_target(self, label: NodeLabel) -> str:
         if label.link is None:
@@ -365,6 +379,12 @@ class _Printer:
         ]
 
 
+def _clean_ident(name: str) -> str:
+    """``name`` made an identifier (bad characters become ``_``; a leading digit gets ``t_``)."""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", name) or "t"
+    return name if re.match(r"[A-Za-z_]", name) else f"t_{name}"
+
+
 def _block(keyword: str, statements: list[str]) -> list[str]:
     if len(statements) <= 1:
         return [f"{_INDENT}{keyword} {{ {' '.join(statements)} }}".replace("{  }", "{ }")]
@@ -443,8 +463,14 @@ def _local_names(rule: Rule) -> tuple[list[str], list[str]]:
     return lhs, rhs
 
 
-def grammar_to_rg(grammar: Grammar, *, comment: str | None = None) -> str:
+def grammar_to_rg(
+    grammar: Grammar, *, comment: str | None = None, rule_indices: bool = False
+) -> str:
     """The ``.rg`` source of ``grammar``; ``comment`` (lines) goes under the version pragma.
+
+    With ``rule_indices`` every rule is annotated with its index (``# r10``), the number the
+    original's rule sequences use (a one-line rule gets it at the end of the line, a block on
+    the line before).
 
     Raises :class:`GrammarError` (RG169) if a rule, symbol or edge name cannot be written as a
     ``.rg`` identifier.
@@ -456,11 +482,16 @@ def grammar_to_rg(grammar: Grammar, *, comment: str | None = None) -> str:
     if types:
         out += ["", *types]
     previous_one_line = False
-    for rule in grammar.rules:
+    for index, rule in enumerate(grammar.rules):
         lines = p.rule(rule)
         one_line = len(lines) == 1
         if not (one_line and previous_one_line):
             out.append("")
+        if rule_indices:
+            if one_line:
+                lines = [f"{lines[0]}  # r{index}"]
+            else:
+                lines = [f"# r{index}", *lines]
         out += lines
         previous_one_line = one_line
     return "\n".join(out) + "\n"

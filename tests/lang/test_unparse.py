@@ -185,6 +185,36 @@ def test_declared_type_names_are_kept_even_for_equal_attributes():
     assert "rule r1: seed => mount\nrule r2: seed => segment\n" in text
 
 
+def test_type_whose_first_name_is_taken_is_named_after_a_later_use():
+    def make_leg(rule_name: str, attrs: LinkAttrs) -> Rule:
+        return Rule(
+            rule_name,
+            (PatternNode("seed", "seed"),),
+            (),
+            (RhsNode("seed", 0), RhsNode("leg", None, NodeLabel("link", attrs))),
+            (RhsEdge(0, 1, EdgeLabel(None)),),
+        )
+
+    grammar = grammar_of(
+        make_leg("grow_long", LinkAttrs(length=0.5)),
+        make_leg("grow_short", CAPSULE),  # "leg" is taken by now
+        node_rule("make_stub", NodeLabel("link", CAPSULE)),
+    )
+    text = grammar_to_rg(grammar)
+    assert "link leg { length: 0.5 m }" in text
+    assert "link stub { length: 0.2 m, radius: 0.03 m }" in text  # not leg_2
+    assert "rule make_stub: seed => stub" in text
+
+
+def test_rule_indices_annotate_every_rule():
+    grammar = grammar_of(
+        grow_rule(RhsEdge(0, 1, EdgeLabel(None))), node_rule("make_leaf", NodeLabel("limb"))
+    )
+    text = grammar_to_rg(grammar, rule_indices=True)
+    assert "# r0\nrule make_grow {" in text
+    assert "rule make_leaf: seed => limb  # r1\n" in text
+
+
 def test_only_non_default_attributes_are_printed_with_units():
     attrs = JointAttrs(type="fixed", torque=2.5, control="velocity", limits=(-math.pi / 4, 0.0))
     text = grammar_to_rg(grammar_of(edge_rule("make_j", EdgeLabel("joint", attrs))))
@@ -324,7 +354,8 @@ def test_printed_source_is_already_in_rgc_fmt_canonical_form(filename):
     lang = pytest.importorskip("rgdsl.lang")
     if not hasattr(lang, "format_source"):
         pytest.skip("the .rg formatter (rgdsl.lang.format_source) is not available yet")
-    text = grammar_to_rg(load_dot(original(filename)), comment="imported")
+    grammar = load_dot(original(filename))
+    text = grammar_to_rg(grammar, comment="imported", rule_indices=True)
     assert lang.format_source(text) == text
 
 
