@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from rgdsl.control import MPPIController, get_controller, run_episode
+from rgdsl.control import MPPIConfig, MPPIController, get_controller, run_episode
 from rgdsl.control.mppi import MPPI, mppi_weights
 from rgdsl.control.rollout import RolloutReturns, SampleRollouts
 from rgdsl.control.testmodels import load_legged_robot
@@ -163,3 +163,12 @@ def test_mppi_is_found_by_name_and_seed_overrides_config(biped, tiny, start):
 def test_unknown_controller_lists_the_installed_ones():
     with pytest.raises(PluginError, match=r"Available: .*mppi"):
         get_controller("ilqr")
+
+
+def test_mppi_makes_the_test_quadruped_walk_forward(quadruped, start):
+    """Standing still scores 4.0; a few MPPI updates must already move it toward +x."""
+    config = dataclasses.replace(
+        MPPIConfig(), episode=12, first_samples=32, samples=16, nthread=2, seed=0
+    )
+    result = run_episode(quadruped, start(quadruped), config)
+    assert result.valid and result.mean_reward > 4.1
