@@ -126,7 +126,8 @@ def test_plan_is_the_weighted_mean_of_full_sequences_then_shifts(tiny):
     assert mppi.plan[0, -1] == 0.0 and mppi.history[0, -1] == action[0]
 
 
-def test_blow_up_is_an_invalid_result_not_an_exception(tiny, start):
+def test_blow_up_is_an_invalid_result_not_an_exception(tiny, start, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs its instability warnings to ./MUJOCO_LOG.TXT
     model = load_legged_robot(2, 1, kp=1e12, force=None)
     r = run_episode(model, start(model), tiny)
     assert not r.valid and "diverged" in r.reason
