@@ -262,6 +262,11 @@ class _Printer:
 
     def edge_target(self, label: EdgeLabel) -> str | None:
         if label.symbol is None:
+            if label.joint is not None:
+                raise _fail(
+                    "cannot print an edge with joint attributes but no symbol as .rg: a "
+                    "joint needs a terminal edge symbol"
+                )
             return None
         if label.joint is None:
             return _check_ident(label.symbol, "edge symbol")
