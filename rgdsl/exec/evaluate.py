@@ -149,7 +149,8 @@ def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
 
     if isinstance(design, Robot):
         return design
-    return build_robot(design)
+    graph = getattr(design, "graph", design)  # a loaded design file (rgdsl.derive.designfile)
+    return build_robot(graph)
 
 
 def _terrain_of(terrain: Any) -> tuple[Any, str]:
@@ -211,8 +212,8 @@ def evaluate(
 
     Parameters
     ----------
-    design : networkx.MultiDiGraph or Robot
-        A derived design graph (built into a robot here) or a robot.
+    design : networkx.MultiDiGraph, Robot or Design
+        A derived design graph (built into a robot here), a robot, or a loaded design file.
     terrain : str, Path or terrain object
         A shipped terrain name (``"flat"``), a terrain file, or a loaded terrain. Its horizon
         hint (32 on the wall) replaces the paper horizon.
