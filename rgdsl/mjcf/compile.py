@@ -15,7 +15,7 @@ from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
 from rgdsl.mjcf.actuators import ActuatorConfig
 from rgdsl.mjcf.constants import SELF_PENETRATION_TOLERANCE
-from rgdsl.mjcf.emit import Placement, to_spec
+from rgdsl.mjcf.emit import Placement, emit
 from rgdsl.robot.model import Robot
 
 if TYPE_CHECKING:
@@ -23,7 +23,14 @@ if TYPE_CHECKING:
 
     from rgdsl.terrain.format import Terrain
 
-__all__ = ["InvalidDesign", "check_design", "check_self_collision", "compile_model", "compile_spec"]
+__all__ = [
+    "InvalidDesign",
+    "check_design",
+    "check_self_collision",
+    "compile_model",
+    "compile_spec",
+    "self_contacts",
+]
 
 
 class InvalidDesign(MjcfCompileError):
@@ -57,31 +64,31 @@ def check_self_collision(
     Contacts MuJoCo filters (geoms in one rigid body, parent and child bodies) never count,
     which mirrors the original's collision filter (§3). Sorted, without duplicates.
     """
-    import mujoco
+    _, model, data = emit(robot, None, config=config)
+    return self_contacts(model, data)
 
-    model = compile_spec(to_spec(robot, None, config=config))
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
+
+def self_contacts(model: mujoco.MjModel, data: mujoco.MjData) -> list[tuple[int, int]]:
+    """Penetrating robot–robot link pairs among ``data``'s current contacts (after mj_forward)."""
+
     pairs: set[tuple[int, int]] = set()
     for contact in data.contact[: data.ncon]:
         if contact.dist >= -SELF_PENETRATION_TOLERANCE:
             continue
-        a = names.link_of_geom_name(
-            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom1) or ""
-        )
-        b = names.link_of_geom_name(
-            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, contact.geom2) or ""
-        )
+        a = names.link_of_geom_name(_geom_name(model, contact.geom1))
+        b = names.link_of_geom_name(_geom_name(model, contact.geom2))
         if a is not None and b is not None:
             pairs.add((min(a, b), max(a, b)))
     return sorted(pairs)
 
 
-def check_design(
-    robot: Robot, *, config: ActuatorConfig = ActuatorConfig()
-) -> InvalidDesign | None:
-    """Why ``robot`` must not be simulated, or ``None`` when it may be."""
-    pairs = check_self_collision(robot, config=config)
+def _geom_name(model: mujoco.MjModel, geom: int) -> str:
+    import mujoco
+
+    return mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, geom) or ""
+
+
+def _invalid(robot: Robot, pairs: list[tuple[int, int]]) -> InvalidDesign | None:
     if not pairs:
         return None
     shown = ", ".join(
@@ -90,10 +97,18 @@ def check_design(
     )
     more = f" and {len(pairs) - 4} more pairs" if len(pairs) > 4 else ""
     return InvalidDesign(
-        f"the design collides with itself at its start pose: {shown}{more}. The original rejects "
-        f"such designs before simulating them; change the joint rotations or link lengths.",
+        f"the design collides with itself at its start pose: {shown}{more}. The original "
+        f"rejects such designs before simulating them; change the joint rotations or link "
+        f"lengths.",
         tuple(pairs),
     )
+
+
+def check_design(
+    robot: Robot, *, config: ActuatorConfig = ActuatorConfig()
+) -> InvalidDesign | None:
+    """Why ``robot`` must not be simulated, or ``None`` when it may be."""
+    return _invalid(robot, check_self_collision(robot, config=config))
 
 
 def compile_model(
@@ -109,8 +124,9 @@ def compile_model(
     Raises :class:`InvalidDesign` when ``validate`` and the robot self-collides, and
     :class:`MjcfCompileError` when MuJoCo refuses the model.
     """
+    spec, model, data = emit(robot, terrain, config=config, placement=placement)
     if validate:
-        invalid = check_design(robot, config=config)
+        invalid = _invalid(robot, self_contacts(model, data))
         if invalid is not None:
             raise invalid
-    return compile_spec(to_spec(robot, terrain, config=config, placement=placement))
+    return compile_spec(spec)

@@ -39,7 +39,7 @@ if TYPE_CHECKING:
 
     from rgdsl.terrain.format import Terrain
 
-__all__ = ["Placement", "link_poses", "to_spec", "to_xml_string"]
+__all__ = ["Placement", "emit", "link_poses", "to_spec", "to_xml_string"]
 
 Placement = Literal["bullet", "tight"]
 
@@ -64,14 +64,27 @@ def to_spec(
     point at z = 0: ``"bullet"`` (the original's loose rotated-box AABB of each capsule) or
     ``"tight"`` (the exact capsule extents).
     """
+    return emit(robot, terrain, config=config, placement=placement)[0]
+
+
+def emit(
+    robot: Robot,
+    terrain: Terrain | None = None,
+    *,
+    config: ActuatorConfig = ActuatorConfig(),
+    placement: Placement = "bullet",
+) -> tuple[mujoco.MjSpec, mujoco.MjModel, mujoco.MjData]:
+    """:func:`to_spec`, plus the robot-only model and data (root at the origin, after
+    ``mj_forward``) that placement compiled, so callers can inspect self-contacts for free."""
     from rgdsl.mjcf.placement import start_position
 
     _validate(robot)
     spec = _robot_spec(robot, config)
-    spec.body(names.body_name(0)).pos = start_position(spec, robot, placement)
+    position, model, data = start_position(spec, placement)
+    spec.body(names.body_name(0)).pos = position
     if terrain is not None:
         _add_terrain(spec, robot, terrain)
-    return spec
+    return spec, model, data
 
 
 def to_xml_string(
@@ -120,9 +133,9 @@ def _validate(robot: Robot) -> None:
     """Reject robots MuJoCo could not simulate the way the original does, naming the link."""
     if not robot.links:
         raise MjcfCompileError("the robot has no links; a complete design has at least one")
-    for link in robot.links:
+    for position, link in enumerate(robot.links):
         where = f"link {link.index} (design node {link.node}, symbol {link.symbol!r})"
-        if link.index != robot.links.index(link) or (link.parent < 0) != (link.index == 0):
+        if link.index != position or (link.parent < 0) != (link.index == 0):
             raise MjcfCompileError(f"{where}: links must be in BFS order with the root first")
         if link.parent >= link.index:
             raise MjcfCompileError(f"{where}: its parent {link.parent} comes after it")

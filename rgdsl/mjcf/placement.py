@@ -15,7 +15,6 @@ import numpy as np
 
 from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
-from rgdsl.robot.model import Robot
 
 if TYPE_CHECKING:
     import mujoco
@@ -53,8 +52,13 @@ def robot_aabb(
     return np.min(lows, axis=0), np.max(highs, axis=0)
 
 
-def start_position(spec: mujoco.MjSpec, robot: Robot, placement: str) -> tuple[float, float, float]:
-    """Root body position that puts the robot (in ``spec``, root at the origin) at its start."""
+def start_position(
+    spec: mujoco.MjSpec, placement: str
+) -> tuple[tuple[float, float, float], mujoco.MjModel, mujoco.MjData]:
+    """Root body position that puts the robot (in ``spec``, root at the origin) at its start.
+
+    Also returns the robot-only model and its data after ``mj_forward`` at the origin.
+    """
     import mujoco
 
     if placement not in ("bullet", "tight"):
@@ -66,5 +70,4 @@ def start_position(spec: mujoco.MjSpec, robot: Robot, placement: str) -> tuple[f
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     lower, upper = robot_aabb(model, data, tight=placement == "tight")
-    del robot
-    return (float(-upper[0]), 0.0, float(-lower[2]))
+    return (float(-upper[0]), 0.0, float(-lower[2])), model, data
