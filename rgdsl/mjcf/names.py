@@ -18,6 +18,7 @@ symbol and label, so a message about ``geom7`` can name the rule node it came fr
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from rgdsl.robot.model import Robot
 from rgdsl.terrain.build import TERRAIN_PREFIX
@@ -84,7 +85,12 @@ def rigid_groups(robot: Robot) -> tuple[int, ...]:
 
 @dataclass(frozen=True)
 class LinkOrigin:
-    """Where an MJCF element came from in the design."""
+    """Where an MJCF element came from in the design.
+
+    ``rule``, ``step``, ``rhs_name`` and ``type_name`` (the rule that created the link's
+    design node, its derivation step, the node's name in that rule's right-hand side and its
+    component type) are known only when :func:`provenance` is given the design graph.
+    """
 
     link: int
     node: int
@@ -93,13 +99,22 @@ class LinkOrigin:
     label: str
     body: str
     mirrored: bool
+    rule: str | None = None
+    step: int | None = None
+    rhs_name: str | None = None
+    type_name: str | None = None
 
 
-def provenance(robot: Robot) -> dict[str, LinkOrigin]:
-    """Map every robot element name (bodies, geoms, hinges, motors) to its design origin."""
+def provenance(robot: Robot, graph: Any = None) -> dict[str, LinkOrigin]:
+    """Map every robot element name (bodies, geoms, hinges, motors) to its design origin.
+
+    ``graph`` is the design graph the robot was built from (a networkx MultiDiGraph whose
+    nodes carry ``rule``, ``step``, ``name`` and ``label.type_name``), for rule provenance.
+    """
     groups = rigid_groups(robot)
     out: dict[str, LinkOrigin] = {}
     for link in robot.links:
+        attrs = graph.nodes[link.node] if graph is not None and link.node in graph else {}
         origin = LinkOrigin(
             link=link.index,
             node=link.node,
@@ -108,6 +123,10 @@ def provenance(robot: Robot) -> dict[str, LinkOrigin]:
             label=link.label,
             body=body_name(groups[link.index]),
             mirrored=link.mirrored,
+            rule=attrs.get("rule"),
+            step=attrs.get("step"),
+            rhs_name=attrs.get("name"),
+            type_name=getattr(attrs.get("label"), "type_name", None),
         )
         out[geom_name(link.index)] = origin
         if groups[link.index] == link.index:

@@ -13,8 +13,7 @@ if str(HERE) not in sys.path:
 
 import robots  # noqa: E402
 
-#: The original README's FrozenLake design, as rule indices of the standard grammar.
-FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
+FROZEN_LAKE = robots.FROZEN_LAKE
 
 
 @pytest.fixture

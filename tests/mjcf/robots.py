@@ -13,6 +13,9 @@ import math
 
 from rgdsl.robot.model import Link, Robot
 
+#: The original README's FrozenLake design, as rule indices of the standard grammar.
+FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
+
 BODY_LENGTH, BODY_RADIUS = 0.15, 0.045
 LIMB_LENGTH, LIMB_RADIUS = 0.1, 0.025
 TOTAL_BODY_MASS = 0.45

@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+import robots
 
 from rgdsl.mjcf import check_design, compile_model, rigid_groups, to_xml_string
 from rgdsl.mjcf.placement import robot_aabb
@@ -46,3 +47,18 @@ def test_random_complete_designs_emit_deterministically_and_compile(standard_gra
             assert model.nu == robot.dof
             compiled += 1
     assert compiled >= 3
+
+
+def test_provenance_names_the_rule_that_made_each_link(standard_grammar) -> None:
+    from rgdsl.derive import replay, replay_indices
+    from rgdsl.mjcf import provenance
+    from rgdsl.robot.build import build_robot
+
+    G = replay(standard_grammar, replay_indices(standard_grammar, robots.FROZEN_LAKE))
+    robot = build_robot(G)
+    origin = provenance(robot, G)
+    assert origin["geom0"].type_name == "body_segment"
+    mounts = [
+        o for name, o in origin.items() if name.startswith("geom") and o.type_name == "limb_mount"
+    ]
+    assert mounts and all(o.rule == "make_body_with_legs" and o.step for o in mounts)
