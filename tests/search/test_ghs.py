@@ -1,0 +1,160 @@
+"""Graph Heuristic Search: ε schedules, V̂ propagation, batched greedy steps, the GNN (§6.5-6.7)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+torch = pytest.importorskip("torch")
+
+from rgdsl.search import Outcome  # noqa: E402
+from rgdsl.search.ghs import GHSConfig, GHSSearch  # noqa: E402
+from rgdsl.search.ghs.ghs import epsilon_schedule  # noqa: E402
+from rgdsl.search.ghs.gnn import ValueNet, pad_batch  # noqa: E402
+from rgdsl.search.toy import ToySpace, toy_reward  # noqa: E402
+
+FAST = {"max_nodes": 16, "opt_iter": 2, "num_samples": 4, "num_iterations": 50}
+
+
+def _ghs(space: ToySpace, seed: int = 0, **changes: object) -> GHSSearch:
+    return GHSSearch(space, GHSConfig(**{**FAST, **changes}), seed=seed)
+
+
+def test_paper_defaults() -> None:
+    cfg = GHSConfig()
+    assert (cfg.eps_start, cfg.eps_end, cfg.eps_decay) == (1.0, 0.1, 0.3)
+    assert (cfg.num_samples, cfg.opt_iter, cfg.batch_size, cfg.lr) == (16, 25, 32, 1e-4)
+    assert (cfg.num_iterations, cfg.max_nodes, cfg.invalid_reward) == (2000, 80, -2.0)
+
+
+@pytest.mark.parametrize(
+    ("i", "expected"),
+    [(0, 1.0), (600, 0.1 + 0.9 / math.e), (2000, 0.1 + 0.9 * math.exp(-1 / 0.3))],
+)
+def test_epsilon_decays_exponentially_from_eps0_to_eps1(i: int, expected: float) -> None:
+    assert epsilon_schedule(i, 2000, 1.0, 0.1, 0.3) == pytest.approx(expected)
+
+
+def test_backend_reports_the_current_epsilons(space: ToySpace) -> None:
+    search = _ghs(space, num_iterations=10, eps_sample_end=0.5)
+    search.iterations_done = 3
+    eps, eps_sample = search.epsilons()
+    assert eps == pytest.approx(0.1 + 0.9 * math.exp(-0.3 / 0.3))
+    assert eps_sample == pytest.approx(0.5 + 0.5 * math.exp(-0.3 / 0.3))
+
+
+def test_vhat_is_the_max_reward_over_every_ancestor_of_the_chosen_design(space: ToySpace) -> None:
+    search = _ghs(space)
+    p1 = search.propose()
+    search.observe(p1, Outcome(0.5))
+    keys1 = [k for k, _ in p1.info["_trajectory"]]
+    assert keys1[0] == "S" and keys1[-1] == p1.state.key
+    assert all(search.vhat[k] == 0.5 for k in keys1)
+    p2 = search.propose()
+    search.observe(p2, Outcome(0.2))
+    keys2 = [k for k, _ in p2.info["_trajectory"]]
+    assert search.vhat["S"] == 0.5  # max, not last
+    for k in set(keys2) - set(keys1):
+        assert search.vhat[k] == 0.2
+    p3 = search.propose()
+    search.observe(p3, Outcome(0.9))
+    assert search.vhat["S"] == 0.9
+
+
+def test_invalid_designs_score_minus_two(space: ToySpace) -> None:
+    search = _ghs(space)
+    p = search.propose()
+    search.observe(p, Outcome(None, "self-collision"))
+    assert search.vhat[p.state.key] == -2.0
+
+
+def test_seen_states_join_the_pool_once(space: ToySpace) -> None:
+    search = _ghs(space)
+    for _ in range(5):
+        p = search.propose()
+        search.observe(p, toy_reward(p.state))
+    keys = [k for k, _ in search.pool]
+    assert len(keys) == len(set(keys)) == len(search.vhat)
+
+
+def test_second_epsilon_draws_one_candidate_else_k(space: ToySpace) -> None:
+    one = _ghs(space, eps_sample_start=1.0, eps_sample_end=1.0)
+    k = _ghs(space, eps_sample_start=0.0, eps_sample_end=0.0)
+    assert one.propose().info["candidates"] == 1
+    assert k.propose().info["candidates"] == FAST["num_samples"]
+
+
+def test_greedy_step_scores_all_next_states_in_one_batched_pass(space: ToySpace) -> None:
+    search = _ghs(space, eps_start=0.0, eps_end=0.0, eps_sample_start=1.0, eps_sample_end=1.0)
+    batches: list[int] = []
+    forward = search.model.forward
+
+    def counting(x, adj, mask=None):
+        batches.append(x.shape[0])
+        return forward(x, adj, mask)
+
+    search.model.forward = counting
+    p = search.propose()
+    greedy_steps = p.state.depth
+    assert batches[0] == len(space.rule_names)  # every applicable rule's next state at once
+    assert len(batches) <= greedy_steps + 1
+
+
+def test_greedy_candidate_follows_the_value_function(space: ToySpace) -> None:
+    search = _ghs(space, eps_start=0.0, eps_end=0.0)
+    root = space.initial()
+    nexts = [space.step(root, a) for a in space.actions(root)]
+    values = search.predict(nexts)
+    p = search.propose()
+    assert p.state.rules[0] == max(range(len(values)), key=values.__getitem__)
+
+
+def test_training_fits_the_lookup_table(space: ToySpace) -> None:
+    search = _ghs(space, opt_iter=1, lr=3e-3)
+    for _ in range(6):
+        p = search.propose()
+        search.observe(p, toy_reward(p.state))
+    first = search.train()
+    for _ in range(60):
+        last = search.train()
+    assert last < first
+
+
+def test_checkpoint_restores_an_identical_search(space: ToySpace) -> None:
+    a = _ghs(space, seed=3)
+    for _ in range(4):
+        p = a.propose()
+        a.observe(p, toy_reward(p.state))
+    b = _ghs(space, seed=11)
+    b.restore(a.checkpoint())
+    for _ in range(3):
+        pa, pb = a.propose(), b.propose()
+        assert pa.state.rules == pb.state.rules
+        assert pa.info["predicted"] == pytest.approx(pb.info["predicted"])
+        a.observe(pa, toy_reward(pa.state))
+        b.observe(pb, toy_reward(pb.state))
+
+
+def test_value_net_is_invariant_to_node_order() -> None:
+    torch.manual_seed(0)
+    net = ValueNet(4, max_nodes=16).double()
+    x = torch.rand(5, 4, dtype=torch.float64)
+    adj = torch.zeros(5, 5, dtype=torch.float64)
+    for u, v in [(0, 1), (1, 2), (1, 3), (3, 4)]:
+        adj[u, v] = adj[v, u] = 1.0
+    perm = torch.tensor([3, 0, 4, 1, 2])
+    xb, ab, mask = pad_batch([(x, adj), (x[perm], adj[perm][:, perm])], torch.float64)
+    values, _, _ = net(xb, ab, mask)
+    assert values.shape == (2,)
+    assert values[0].item() == pytest.approx(values[1].item(), abs=1e-10)
+
+
+def test_padding_does_not_change_a_graphs_value() -> None:
+    torch.manual_seed(0)
+    net = ValueNet(4, max_nodes=16).double()
+    small = (torch.rand(2, 4, dtype=torch.float64), torch.tensor([[0.0, 1.0], [1.0, 0.0]]).double())
+    big = (torch.rand(6, 4, dtype=torch.float64), torch.ones(6, 6, dtype=torch.float64))
+    alone = net(*pad_batch([small], torch.float64))[0]
+    padded = net(*pad_batch([small, big], torch.float64))[0]
+    assert alone[0].item() == pytest.approx(padded[0].item(), abs=1e-10)
