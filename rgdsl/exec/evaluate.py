@@ -149,8 +149,11 @@ def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
 
     if isinstance(design, Robot):
         return design
-    graph = getattr(design, "graph", design)  # a loaded design file (rgdsl.derive.designfile)
-    return build_robot(graph)
+    import networkx as nx
+
+    if not isinstance(design, nx.Graph):  # a loaded design file (rgdsl.derive.designfile)
+        design = getattr(design, "graph", design)
+    return build_robot(design)
 
 
 def _terrain_of(terrain: Any) -> tuple[Any, str]:

@@ -47,3 +47,22 @@ def test_grammar_without_a_derivation_is_an_error(standard):
 def test_partial_design_is_an_error(standard):
     out = _run("standard", "--indices", "0", "--profile", "tiny")
     assert out.exit_code == 1 and "nonterminals" in out.output
+
+
+def test_eval_reads_a_design_file(standard, frozen_lake_text, tmp_path):
+    from rgdsl.derive import replay_indices
+    from rgdsl.derive.designfile import save_design
+
+    indices = [int(x) for x in frozen_lake_text.split(",")]
+    path = tmp_path / "design.json"
+    save_design(path, standard, replay_indices(standard, indices))
+    out = _run(str(path), "--profile", "tiny", "-j", "1")
+    assert out.exit_code == 0, out.output
+    assert "(valid)" in out.output
+
+
+def test_same_seed_gives_the_same_reward_line(standard, frozen_lake_text):
+    args = ("standard", "--indices", frozen_lake_text, "--profile", "tiny")
+    first = _run(*args, "-j", "1").output.splitlines()[0]
+    second = _run(*args, "-j", "2").output.splitlines()[0]
+    assert first == second

@@ -80,3 +80,16 @@ def test_a_foreign_json_file_is_refused():
 def test_invalid_results_serialise_without_a_reward():
     back = EvalResult.from_json(EvalResult(reward=None, valid=False, reason="r").to_json())
     assert back.reward is None and not back.valid and back.reason == "r"
+
+
+def test_a_loaded_design_file_and_its_graph_evaluate_alike(standard, frozen_lake_text, tmp_path):
+    from rgdsl.derive import replay_indices
+    from rgdsl.derive.designfile import load_design, save_design
+
+    path = tmp_path / "design.json"
+    indices = [int(x) for x in frozen_lake_text.split(",")]
+    save_design(path, standard, replay_indices(standard, indices))
+    design = load_design(path)
+    a = evaluate(design, profile="tiny", nthread=1)
+    b = evaluate(design.graph, profile="tiny", nthread=1)
+    assert a.valid and a.reward == b.reward
