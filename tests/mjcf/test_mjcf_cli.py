@@ -53,20 +53,27 @@ def test_export_with_an_unknown_terrain_is_a_one_line_error(frozen_lake_design: 
     assert "Shipped terrains" in result.output
 
 
-def _gl_available() -> bool:
+@pytest.fixture(scope="module")
+def gl() -> str:
+    """The offscreen GL backend that works here; skips the test where none does."""
     from rgdsl.mjcf.render import GL_BACKENDS, _probe
 
-    return any(_probe(b) for b in GL_BACKENDS)
+    for backend in GL_BACKENDS:
+        if _probe(backend):
+            return backend
+    pytest.skip("no offscreen OpenGL backend (install libegl1 libgl1-mesa-dri or libosmesa6)")
 
 
-@pytest.fixture(scope="module")
-def gl() -> None:
-    if not _gl_available():
-        pytest.skip("no offscreen OpenGL backend (install libegl1 libgl1-mesa-dri or libosmesa6)")
+def rgc_subprocess(
+    *args: str, cwd: Path, backend: str | None = None
+) -> subprocess.CompletedProcess:
+    """Run rgc in a fresh process (MuJoCo reads MUJOCO_GL once, at import).
 
-
-def rgc_subprocess(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    Without ``backend`` MUJOCO_GL is unset, so rgc must pick a backend itself.
+    """
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    if backend is not None:
+        env["MUJOCO_GL"] = backend
     return subprocess.run(
         [sys.executable, "-m", "rgdsl.cli.main", *args],
         cwd=cwd,
@@ -131,5 +138,6 @@ def test_render_rejects_a_malformed_controls_file(
         "--height",
         "32",
         cwd=tmp_path,
+        backend=gl,
     )
     assert result.returncode == 1 and "'controls' list" in result.stderr

@@ -235,3 +235,19 @@ def test_timestep_and_gravity_are_the_originals(quadruped) -> None:
     assert model.opt.timestep == pytest.approx(1 / 240)
     assert model.opt.gravity == pytest.approx((0.0, 0.0, -9.81))
     assert math.isclose(model.geom_solref[0, 1], 1.0)  # critically damped contacts: no bounce
+
+
+def test_a_hinge_with_limits_gets_a_limited_range(quadruped) -> None:
+    from dataclasses import replace
+
+    links = list(quadruped.links)
+    links[8] = replace(links[8], joint_limits=(-0.5, 0.25))
+    model = compile_model(robots.Robot(tuple(links)))
+    joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "hinge8")
+    assert model.jnt_limited[joint] and model.jnt_range[joint] == pytest.approx((-0.5, 0.25))
+    assert model.jnt_limited.sum() == 1
+
+
+def test_an_unknown_placement_is_refused(quadruped) -> None:
+    with pytest.raises(MjcfCompileError, match="'bullet' or 'tight'"):
+        to_spec(quadruped, placement="snug")  # type: ignore[arg-type]
