@@ -7,9 +7,28 @@ unless ``--allow-invalid``: the original never simulates such designs.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+from typing import Any
 
 import click
+
+
+def _robot_and_graph(design: Path) -> tuple[Any, Any]:
+    from rgdsl.derive.designfile import load_design
+    from rgdsl.robot.build import build_robot
+
+    loaded = load_design(design, require_complete=True)
+    return build_robot(loaded.graph), loaded.graph
+
+
+def _write_provenance(path: Path, robot: Any, graph: Any) -> None:
+    from dataclasses import asdict
+
+    from rgdsl.mjcf import provenance
+
+    mapping = {name: asdict(origin) for name, origin in provenance(robot, graph).items()}
+    path.write_text(json.dumps(mapping, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
 @click.command("export")
@@ -37,6 +56,12 @@ import click
     help="Start-pose bounding box: the original's loose capsule AABB, or exact extents.",
 )
 @click.option("--allow-invalid", is_flag=True, help="Export even if the design self-collides.")
+@click.option(
+    "--provenance",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Also write a JSON map: MJCF element name -> link, design node, rule and step.",
+)
 def export(
     design: Path,
     terrain_name: str,
@@ -44,20 +69,22 @@ def export(
     robot_only: bool,
     placement: str,
     allow_invalid: bool,
+    provenance: Path | None,
 ) -> None:
     """Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF."""
-    from rgdsl.envs import load_robot
     from rgdsl.mjcf.compile import check_design
     from rgdsl.mjcf.emit import to_xml_string
     from rgdsl.terrain import load_terrain
 
-    robot = load_robot(design)
+    robot, graph = _robot_and_graph(design)
     terrain = None if robot_only else load_terrain(terrain_name)
     if not allow_invalid:
         invalid = check_design(robot)
         if invalid is not None:
             raise invalid
     xml = to_xml_string(robot, terrain, placement=placement)  # type: ignore[arg-type]
+    if provenance is not None:
+        _write_provenance(provenance, robot, graph)
     if output is None:
         click.echo(xml, nl=False)
     else:

@@ -141,3 +141,12 @@ def test_render_rejects_a_malformed_controls_file(
         backend=gl,
     )
     assert result.returncode == 1 and "'controls' list" in result.stderr
+
+
+def test_export_can_write_a_provenance_map(frozen_lake_design: Path, tmp_path: Path) -> None:
+    out = tmp_path / "provenance.json"
+    result = run("export", str(frozen_lake_design), "--robot-only", "--provenance", str(out))
+    assert result.exit_code == 0
+    mapping = json.loads(out.read_text())
+    assert mapping["geom0"]["type_name"] == "body_segment" and mapping["geom0"]["link"] == 0
+    assert all(mapping[f"motor{k}"]["rule"] for k in range(1, 14) if f"motor{k}" in mapping)
