@@ -86,6 +86,9 @@ class SampleRollouts:
         Threads of the pool; 1 runs on the calling thread.
     """
 
+    #: most samples per C call; bounds the (K, H·interval, nstate) state buffer
+    max_batch = 128
+
     def __init__(self, model: mujoco.MjModel, config: MPPIConfig, nthread: int) -> None:
         import mujoco
         import mujoco.rollout
@@ -173,11 +176,20 @@ class SampleRollouts:
     def returns(
         self, initial_state: np.ndarray, warmstart: np.ndarray, sequences: np.ndarray
     ) -> RolloutReturns:
-        """Discounted return of every sequence (−inf where it diverged)."""
-        states = self.states(initial_state, warmstart, sequences)
-        return score_states(
-            states, float(initial_state[self.layout.time]), self.layout, self.config
-        )
+        """Discounted return of every sequence (−inf where it diverged).
+
+        Large batches (the 512-sample warm-up) run in chunks of at most :attr:`max_batch`
+        samples, so the state buffer stays small (samples are independent, so chunking does
+        not change any result).
+        """
+        t0 = float(initial_state[self.layout.time])
+        returns, diverged = [], []
+        for lo in range(0, len(sequences), self.max_batch):
+            states = self.states(initial_state, warmstart, sequences[lo : lo + self.max_batch])
+            scored = score_states(states, t0, self.layout, self.config)
+            returns.append(scored.returns)
+            diverged.append(scored.diverged)
+        return RolloutReturns(np.concatenate(returns), np.concatenate(diverged))
 
 
 def score_states(

@@ -173,3 +173,13 @@ def test_mppi_makes_the_test_quadruped_walk_forward(quadruped, start):
     )
     result = run_episode(quadruped, start(quadruped), config)
     assert result.valid and result.mean_reward > 4.1
+
+
+def test_chunked_rollouts_score_like_one_batch(quadruped, tiny, start):
+    seqs = np.random.default_rng(1).normal(0, 0.2, (10, quadruped.nu, tiny.horizon))
+    state, warm = start(quadruped), np.zeros(quadruped.nv)
+    with SampleRollouts(quadruped, tiny, 1) as whole, SampleRollouts(quadruped, tiny, 2) as parts:
+        parts.max_batch = 3
+        np.testing.assert_array_equal(
+            whole.returns(state, warm, seqs).returns, parts.returns(state, warm, seqs).returns
+        )
