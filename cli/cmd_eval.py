@@ -86,7 +86,13 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
 @click.option("--indices", default=None, help="Derivation as the original's rule indices.")
 @click.option("--terrain", default="flat", show_default=True, help="Terrain name or file.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Controller seed.")
-@click.option("-j", "--threads", type=click.IntRange(min=1), default=None, help="Threads.")
+@click.option(
+    "-j",
+    "--threads",
+    type=click.IntRange(min=1),
+    default=None,
+    help="MuJoCo threads (default: every CPU); the result does not depend on it.",
+)
 @click.option(
     "--profile",
     type=click.Choice(["paper", "quick", "tiny"]),
@@ -94,9 +100,26 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
     show_default=True,
     help="paper: the original's constants; quick: ~10x cheaper screening; tiny: smoke tests.",
 )
-@click.option("--set", "sets", multiple=True, metavar="FIELD=VALUE", help="Override a field.")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None)
-@click.option("--video", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="FIELD=VALUE",
+    help="Override an MPPI config field, e.g. --set horizon=32 (repeatable).",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Write the full result (constants, controls) as JSON, for `rgc render --controls`.",
+)
+@click.option(
+    "--video",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Replay the episode to a .gif (or .mp4 with imageio-ffmpeg installed).",
+)
 def eval_cmd(
     design: str,
     rules: str | None,
