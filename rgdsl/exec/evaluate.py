@@ -31,7 +31,14 @@ if TYPE_CHECKING:
 
     from rgdsl.robot.model import Robot
 
-__all__ = ["RESULT_FORMAT", "EvalResult", "build_model", "evaluate", "load_result"]
+__all__ = [
+    "RESULT_FORMAT",
+    "EvalResult",
+    "build_model",
+    "evaluate",
+    "load_result",
+    "resolve_config",
+]
 
 #: identifies an rgdsl evaluation-result JSON file (bump the version on incompatible change)
 RESULT_FORMAT = "rgdsl-eval-result"
@@ -190,7 +197,10 @@ def resolve_config(
     seed: int = 0,
     nthread: int | None = None,
 ) -> MPPIConfig:
-    """Profile, then the terrain's horizon hint, then overrides, seed and thread count."""
+    """The config ``evaluate`` uses: profile, then the terrain's horizon hint, then
+    ``overrides``, seed and thread count. ``terrain`` may be a name, a path or a terrain."""
+    if isinstance(terrain, str | Path):
+        terrain, _ = _terrain_of(terrain)
     config = get_profile(profile, horizon_hint=_horizon_hint(terrain))
     config = apply_overrides(config, overrides)
     changes: dict[str, Any] = {"seed": int(seed)}
