@@ -93,3 +93,11 @@ def test_a_loaded_design_file_and_its_graph_evaluate_alike(standard, frozen_lake
     a = evaluate(design, profile="tiny", nthread=1)
     b = evaluate(design.graph, profile="tiny", nthread=1)
     assert a.valid and a.reward == b.reward
+
+
+@pytest.mark.slow
+def test_quick_profile_is_thread_count_independent_on_a_real_design(frozen_lake):
+    one = evaluate(frozen_lake, profile="quick", seed=1, nthread=1)
+    two = evaluate(frozen_lake, profile="quick", seed=1, nthread=2)
+    assert one.valid and one.reward == two.reward
+    np.testing.assert_array_equal(one.controls, two.controls)
