@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 
 import networkx as nx
 
+from rgdsl.derive.design import assemble, ordered_edges
 from rgdsl.derive.match import Match, is_applicable
 from rgdsl.derive.rule import EdgeLabel, NodeLabel, Rule
 from rgdsl.diag import DeriveError
@@ -108,23 +109,18 @@ def apply_rule(
     matched = set(match.nodes)
     n = len(nodes)
     new_id = [-1] * n
-    out = nx.MultiDiGraph()
-    add_node = out.add_node
-    pos = 0
+    attrs: list[dict] = []
     for v in range(n):
         if v not in matched:
-            new_id[v] = pos
-            add_node(pos, **nodes[v])
-            pos += 1
+            new_id[v] = len(attrs)
+            attrs.append(dict(nodes[v]))
     rhs_id = [0] * len(rule.rhs_nodes)
     for i, r in zip(plan.kept, plan.kept_rhs, strict=True):
         v = match.nodes[i]
-        new_id[v] = pos
-        rhs_id[r] = pos
-        attrs = dict(nodes[v])
-        attrs["label"] = _kept_label(rule, r, attrs["label"])
-        add_node(pos, **attrs)
-        pos += 1
+        new_id[v] = rhs_id[r] = len(attrs)
+        kept = dict(nodes[v])
+        kept["label"] = _kept_label(rule, r, kept["label"])
+        attrs.append(kept)
     for r in plan.created:
         rhs = rule.rhs_nodes[r]
         if rhs.label is None:
@@ -132,18 +128,19 @@ def apply_rule(
         label = rhs.label
         if rhs.overrides:
             label = _kept_label(rule, r, label)
-        rhs_id[r] = pos
-        prov = {"rule": rule.name} if step is None else {"rule": rule.name, "step": step}
-        add_node(pos, label=label, name=rhs.name, **prov)
-        pos += 1
+        rhs_id[r] = len(attrs)
+        created = {"label": label, "name": rhs.name, "rule": rule.name}
+        if step is not None:
+            created["step"] = step
+        attrs.append(created)
 
     captured = {k for keys in match.edges for k in keys}
-    edges: list[tuple[int, int, EdgeLabel]] = []
-    for u, v, k, d in sorted(G.edges(keys=True, data="label"), key=lambda e: e[2]):
-        if k not in captured:
-            edges.append((new_id[u], new_id[v], d))
+    old = ordered_edges(G)
+    edges: list[tuple[int, int, EdgeLabel]] = [
+        (new_id[u], new_id[v], lab) for u, v, k, lab in old if k not in captured
+    ]
     if plan.preserved:
-        labels = {k: d for _, _, k, d in G.edges(keys=True, data="label") if k in captured}
+        labels = {k: lab for _, _, k, lab in old if k in captured}
         for r, j in plan.preserved:
             e = rule.rhs_edges[r]
             for k in match.edges[j]:
@@ -151,5 +148,4 @@ def apply_rule(
     for r in plan.created_edges:
         e = rule.rhs_edges[r]
         edges.append((rhs_id[e.source], rhs_id[e.target], e.label))  # type: ignore[arg-type]
-    out.add_edges_from((u, v, k, {"label": d}) for k, (u, v, d) in enumerate(edges))
-    return out
+    return assemble(attrs, edges)

@@ -19,6 +19,7 @@ from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.design import initial_graph, is_complete
 from rgdsl.derive.grammar import Grammar
 from rgdsl.derive.match import (
+    HostIndex,
     Match,
     applicable_matches,
     first_applicable_match,
@@ -172,8 +173,9 @@ def random_derivation(
     steps = []
     while len(steps) < limit and not is_complete(G):
         options = []
+        index = HostIndex(G)
         for rule in grammar.rules:
-            m = first_applicable_match(rule, G)
+            m = first_applicable_match(rule, G, index=index)
             if m is not None:
                 options.append((rule, m))
         if not options:

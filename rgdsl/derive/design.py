@@ -27,6 +27,7 @@ from rgdsl.derive.rule import EdgeLabel, NodeLabel
 __all__ = [
     "EdgeRecord",
     "NodeRecord",
+    "assemble",
     "from_records",
     "initial_graph",
     "is_complete",
@@ -49,19 +50,46 @@ def initial_graph(grammar: Grammar) -> nx.MultiDiGraph:
 
 def ordered_edges(G: nx.MultiDiGraph) -> list[tuple[int, int, int, EdgeLabel]]:
     """``(source, target, key, label)`` for every edge, in the original's edge order (by key)."""
-    edges = [(u, v, k, d["label"]) for u, v, k, d in G.edges(keys=True, data=True)]
+    edges = [
+        (u, v, k, d["label"])
+        for u, nbrs in G._succ.items()
+        for v, keyed in nbrs.items()
+        for k, d in keyed.items()
+    ]
     edges.sort(key=lambda e: e[2])
     return edges
 
 
+def assemble(node_attrs: list[dict], edges: Iterable[EdgeRecord]) -> nx.MultiDiGraph:
+    """A design graph from node attribute dicts (node order) and edges (edge order).
+
+    Fills networkx's adjacency dicts directly: rewriting builds thousands of small graphs per
+    second, and ``add_node``/``add_edge`` dominated its cost. The result is an ordinary
+    :class:`networkx.MultiDiGraph`.
+    """
+    G = nx.MultiDiGraph()
+    n = len(node_attrs)
+    G._node.update(enumerate(node_attrs))
+    succ: dict[int, dict] = {i: {} for i in range(n)}
+    pred: dict[int, dict] = {i: {} for i in range(n)}
+    for k, (u, v, label) in enumerate(edges):
+        keyed = succ[u].get(v)
+        if keyed is None:
+            keyed = succ[u][v] = pred[v][u] = {}
+        keyed[k] = {"label": label}
+    G._succ.update(succ)
+    G._pred.update(pred)
+    return G
+
+
 def from_records(nodes: Iterable[NodeRecord], edges: Iterable[EdgeRecord]) -> nx.MultiDiGraph:
     """Build a design graph from nodes and edges listed in order (ids and keys = positions)."""
-    G = nx.MultiDiGraph()
-    for i, (label, name, prov) in enumerate(nodes):
-        G.add_node(i, label=label, name=name, **prov)
-    for k, (u, v, label) in enumerate(edges):
-        G.add_edge(u, v, key=k, label=label)
-    return G
+    attrs = [{"label": label, "name": name, **prov} for label, name, prov in nodes]
+    edges = list(edges)
+    for u, v, _ in edges:
+        if not (0 <= u < len(attrs) and 0 <= v < len(attrs)):
+            raise ValueError(f"edge {u} -> {v} names a node outside 0..{len(attrs) - 1}")
+    return assemble(attrs, edges)
 
 
 def nonterminals(G: nx.MultiDiGraph) -> tuple[list[int], list[int]]:
@@ -79,6 +107,11 @@ def is_complete(G: nx.MultiDiGraph) -> bool:
     As in the original, terminality is decided by the attributes (shape / joint type), which
     here means "has :class:`LinkAttrs` / :class:`JointAttrs`", not by the symbol's name.
     """
-    if not all(label.is_terminal for _, label in G.nodes(data="label")):
+    if not all(d["label"].is_terminal for d in G._node.values()):
         return False
-    return all(label.is_terminal for _, _, label in G.edges(data="label"))
+    return all(
+        d["label"].is_terminal
+        for nbrs in G._succ.values()
+        for keyed in nbrs.values()
+        for d in keyed.values()
+    )

@@ -47,6 +47,7 @@ __all__ = [
     "ExactKeyTable",
     "canonical_hash",
     "canonical_string",
+    "design_key",
     "edge_key",
     "hash_is_exact",
     "node_key",
@@ -182,6 +183,13 @@ def canonical_hash(G: nx.MultiDiGraph) -> str:
     return hashlib.sha256(canonical_string(G).encode()).hexdigest()
 
 
+def design_key(G: nx.MultiDiGraph) -> tuple[str, bool]:
+    """``(canonical_hash(G), hash_is_exact(G))`` in one pass."""
+    root = _multitree_root(G)
+    text = _tree_string(G, root) if root is not None else _wl_string(G)
+    return hashlib.sha256(text.encode()).hexdigest(), root is not None
+
+
 def hash_is_exact(G: nx.MultiDiGraph) -> bool:
     """True when :func:`canonical_hash` of ``G`` is a canonical form (not just an invariant)."""
     return _multitree_root(G) is not None
@@ -215,8 +223,8 @@ class ExactKeyTable:
         self._buckets: dict[str, list[tuple[nx.MultiDiGraph, Any]]] = {}
 
     def _find(self, G: nx.MultiDiGraph) -> tuple[str, bool, int]:
-        h = canonical_hash(G)
-        if hash_is_exact(G):
+        h, exact = design_key(G)
+        if exact:
             return h, True, -1
         for i, (H, _) in enumerate(self._buckets.get(h, ())):
             if same_design(G, H):

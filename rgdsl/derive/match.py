@@ -31,10 +31,12 @@ from rgdsl.derive.grammar import Grammar
 from rgdsl.derive.rule import PatternEdge, Rule
 
 __all__ = [
+    "HostIndex",
     "Match",
     "applicable_matches",
     "applicable_rules",
     "first_applicable_match",
+    "host_index",
     "is_applicable",
     "iter_matches",
 ]
@@ -75,6 +77,9 @@ class _Plan:
     def __init__(self, rule: Rule) -> None:
         n = len(rule.lhs_nodes)
         self.symbols = tuple(p.symbol for p in rule.lhs_nodes)
+        self.deleted = rule.deleted
+        self.node_symbols = {p.symbol for p in rule.lhs_nodes if p.symbol is not None}
+        self.edge_symbols = {pe.symbol for pe in rule.lhs_edges if pe.symbol is not None}
         # checks[i]: pattern edges whose later endpoint (in LHS order) is i.
         self.checks: list[list[PatternEdge]] = [[] for _ in range(n)]
         # ahead[i]: pattern edges from i to a later node (used to prefilter candidates).
@@ -106,8 +111,53 @@ def _anchor(plan: _Plan, i: int) -> PatternEdge | None:
     return None
 
 
+_ANY = object()
+
+
+class HostIndex:
+    """Per-graph lookups shared by all rules' match searches on one host graph.
+
+    ``by_symbol[s]``: host nodes with symbol ``s``, sorted. ``sources[s]`` / ``targets[s]``:
+    host nodes with an outgoing / incoming edge of symbol ``s`` (key ``_ANY``: any edge).
+    Build it once per state with :func:`host_index` when querying many rules.
+    """
+
+    __slots__ = ("by_symbol", "sources", "targets")
+
+    def __init__(self, G: nx.MultiDiGraph) -> None:
+        by_symbol: dict[str, list[int]] = {}
+        for v, data in G._node.items():
+            by_symbol.setdefault(data["label"].symbol, []).append(v)
+        for lst in by_symbol.values():
+            lst.sort()
+        sources: dict[object, set[int]] = {_ANY: set()}
+        targets: dict[object, set[int]] = {_ANY: set()}
+        for u, nbrs in G._succ.items():
+            for v, keyed in nbrs.items():
+                for d in keyed.values():
+                    sym = d["label"].symbol
+                    sources.setdefault(sym, set()).add(u)
+                    targets.setdefault(sym, set()).add(v)
+                sources[_ANY].add(u)
+                targets[_ANY].add(v)
+        self.by_symbol = by_symbol
+        self.sources = sources
+        self.targets = targets
+
+    def could_match(self, plan: _Plan) -> bool:
+        """Cheap necessary condition: every symbol the pattern needs occurs in the host."""
+        return all(s in self.by_symbol for s in plan.node_symbols) and all(
+            s in self.sources for s in plan.edge_symbols
+        )
+
+
+def host_index(G: nx.MultiDiGraph) -> HostIndex:
+    """The :class:`HostIndex` of ``G`` (valid until ``G`` is modified)."""
+    return HostIndex(G)
+
+
 def _candidates(
-    G: nx.MultiDiGraph, plan: _Plan, i: int, assigned: list[int], by_symbol: dict
+    G: nx.MultiDiGraph, plan: _Plan, i: int, assigned: list[int], index: HostIndex
 ) -> list[int]:
     """Host nodes LHS node ``i`` may map to, sorted (a superset of the valid ones)."""
     symbol = plan.symbols[i]
@@ -121,40 +171,36 @@ def _candidates(
         if symbol is not None:
             cand = [v for v in cand if G._node[v]["label"].symbol == symbol]
         return cand
-    cand = by_symbol.get(symbol, []) if symbol is not None else list(range(len(G)))
+    cand: list[int] | None = index.by_symbol.get(symbol, []) if symbol is not None else None
     for pe, outgoing in plan.ahead[i]:
         # Prefilter: the node needs some edge in that direction that satisfies ``pe``.
-        cand = [
-            v
-            for v in cand
-            if any(
-                _edge_ok(pe, d["label"])
-                for nbrs in (G._succ[v] if outgoing else G._pred[v]).values()
-                for d in nbrs.values()
-            )
-        ]
-    return cand
+        table = index.sources if outgoing else index.targets
+        ends = table.get(_ANY if pe.symbol is None else pe.symbol, set())
+        cand = sorted(ends) if cand is None else [v for v in cand if v in ends]
+    return list(range(len(G))) if cand is None else cand
 
 
-def iter_matches(rule: Rule, G: nx.MultiDiGraph) -> Iterator[Match]:
+def iter_matches(
+    rule: Rule, G: nx.MultiDiGraph, *, index: HostIndex | None = None
+) -> Iterator[Match]:
     """Lazily yield every match of ``rule`` in ``G`` in lexicographic order (see module doc).
 
-    The dangling condition is *not* checked here; use :func:`applicable_matches`.
+    The dangling condition is *not* checked here; use :func:`applicable_matches`. ``index``
+    (from :func:`host_index`) saves rebuilding the host lookups for every rule.
     """
     plan = _plan(rule)
     n = len(rule.lhs_nodes)
     if n == 0 or len(G) == 0:
         return
-    by_symbol: dict[str, list[int]] = {}
-    for v, data in G._node.items():
-        by_symbol.setdefault(data["label"].symbol, []).append(v)
-    for lst in by_symbol.values():
-        lst.sort()
+    if index is None:
+        index = HostIndex(G)
+    if not index.could_match(plan):
+        return
     assigned = [-1] * n
     used: set[int] = set()
 
     def extend(i: int) -> Iterator[Match]:
-        for v in _candidates(G, plan, i, assigned, by_symbol):
+        for v in _candidates(G, plan, i, assigned, index):
             if v in used:
                 continue
             assigned[i] = v
@@ -180,7 +226,7 @@ def iter_matches(rule: Rule, G: nx.MultiDiGraph) -> Iterator[Match]:
 
 def is_applicable(rule: Rule, G: nx.MultiDiGraph, match: Match) -> bool:
     """The dangling condition: deleted host nodes have no edges outside the captured ones."""
-    deleted = rule.deleted
+    deleted = _plan(rule).deleted
     if not deleted:
         return True
     captured = {k for keys in match.edges for k in keys}
@@ -193,14 +239,18 @@ def is_applicable(rule: Rule, G: nx.MultiDiGraph, match: Match) -> bool:
     return True
 
 
-def applicable_matches(rule: Rule, G: nx.MultiDiGraph) -> list[Match]:
+def applicable_matches(
+    rule: Rule, G: nx.MultiDiGraph, *, index: HostIndex | None = None
+) -> list[Match]:
     """All matches that pass the dangling condition, in :func:`iter_matches` order."""
-    return [m for m in iter_matches(rule, G) if is_applicable(rule, G, m)]
+    return [m for m in iter_matches(rule, G, index=index) if is_applicable(rule, G, m)]
 
 
-def first_applicable_match(rule: Rule, G: nx.MultiDiGraph) -> Match | None:
+def first_applicable_match(
+    rule: Rule, G: nx.MultiDiGraph, *, index: HostIndex | None = None
+) -> Match | None:
     """``applicable_matches(rule, G)[0]`` without computing the others (or ``None``)."""
-    for m in iter_matches(rule, G):
+    for m in iter_matches(rule, G, index=index):
         if is_applicable(rule, G, m):
             return m
     return None
@@ -211,4 +261,9 @@ def applicable_rules(grammar: Grammar, G: nx.MultiDiGraph) -> list[int]:
 
     This is the original's action set at a search state.
     """
-    return [i for i, r in enumerate(grammar.rules) if first_applicable_match(r, G) is not None]
+    index = HostIndex(G)
+    return [
+        i
+        for i, r in enumerate(grammar.rules)
+        if first_applicable_match(r, G, index=index) is not None
+    ]

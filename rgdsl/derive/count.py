@@ -1,0 +1,222 @@
+"""Counting the distinct designs a grammar derives within a step budget.
+
+"Distinct" is exact design identity (:mod:`rgdsl.derive.hashing`: labelled isomorphism); a
+design counts when *some* derivation of at most ``max_steps`` steps yields it.
+
+Method: dynamic programming over the state graph
+-------------------------------------------------
+Derivations are far more numerous than the states they pass through: the same design is
+reached by every interleaving of independent rule applications (transpositions). So instead of
+walking derivations one by one, :func:`count_designs` runs a breadth-first search over
+*distinct states*, merged by exact identity. A state is expanded once, at the first (hence
+smallest) depth it is reached, so every design is credited with its minimal derivation
+length. States that cannot be finished in the remaining budget are pruned with an admissible
+bound: every nonterminal node needs a rule application that relabels or deletes it, and one
+application handles at most ``k`` of them (``k`` read off the grammar's rules).
+
+Two action models:
+
+- ``mode="all"`` (default): any applicable match of any rule, i.e. the grammar's language.
+  Isomorphic states have the same futures here, so merging by canonical hash is exact.
+- ``mode="first"``: the original's search action space, each rule at its first applicable
+  match only. "First" depends on node order, so states are merged by their exact *ordered*
+  form instead.
+
+Cost grows with the number of distinct states within the budget, which for the standard grammar
+grows exponentially with it (about ×3 per step); budgets up to ~14-16 steps finish in seconds
+to minutes. :func:`iter_derivations` is the naive reference (every derivation, no merging),
+used to cross-check the count for small budgets.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Literal
+
+import networkx as nx
+
+from rgdsl.derive.apply import apply_rule
+from rgdsl.derive.derivation import Step
+from rgdsl.derive.design import initial_graph, is_complete, ordered_edges
+from rgdsl.derive.grammar import Grammar
+from rgdsl.derive.hashing import ExactKeyTable, canonical_hash, design_key, edge_key, node_key
+from rgdsl.derive.match import HostIndex, applicable_matches, first_applicable_match
+from rgdsl.diag import ConfigError
+
+__all__ = ["CountResult", "count_designs", "iter_derivations", "ordered_key"]
+
+Mode = Literal["all", "first"]
+
+
+@dataclass
+class CountResult:
+    """What :func:`count_designs` found.
+
+    ``designs`` maps each complete design's canonical hash to one shortest derivation of it
+    (``None`` unless derivations were kept). ``by_steps[k]`` is how many designs need exactly
+    ``k`` steps at least. ``states`` counts the distinct states expanded.
+    """
+
+    max_steps: int
+    mode: Mode
+    designs: dict[str, tuple[Step, ...] | None] = field(default_factory=dict)
+    by_steps: dict[int, int] = field(default_factory=dict)
+    states: int = 0
+
+    @property
+    def count(self) -> int:
+        return len(self.designs)
+
+
+def ordered_key(G: nx.MultiDiGraph) -> str:
+    """Exact text of ``G`` *with* its node and edge order (for first-match semantics)."""
+    nodes = ";".join(node_key(G.nodes[v]["label"]) for v in range(len(G)))
+    edges = ";".join(f"{u}>{v}:{edge_key(lab)}" for u, v, _, lab in ordered_edges(G))
+    return nodes + "||" + edges
+
+
+def _per_step(grammar: Grammar) -> int:
+    """Most nonterminal nodes one rule application can relabel or delete."""
+    terminal = {s.name for s in grammar.symbols if s.kind == "node" and s.terminal}
+    best = 0
+    for rule in grammar.rules:
+        relabelled = {n.lhs_index for n in rule.rhs_nodes if n.lhs_index is not None and n.label}
+        k = 0
+        for i, p in enumerate(rule.lhs_nodes):
+            if p.symbol is not None and p.symbol in terminal:
+                continue
+            if i in rule.deleted or i in relabelled:
+                k += 1
+        best = max(best, k)
+    return best
+
+
+def _lower_bound(G: nx.MultiDiGraph, per_step: int) -> float:
+    nt = sum(1 for d in G._node.values() if d["label"].link is None)
+    if nt == 0:
+        return 0 if is_complete(G) else 1
+    if per_step == 0:
+        return float("inf")
+    return -(-nt // per_step)
+
+
+class _Seen:
+    """Exact set of states: by canonical hash, or by ordered form in first-match mode."""
+
+    def __init__(self, mode: Mode) -> None:
+        self.mode = mode
+        self.keys: set[str] = set()
+        self.other = ExactKeyTable()
+
+    def add(self, G: nx.MultiDiGraph) -> bool:
+        """Add ``G``; False if an equal state was there already."""
+        if self.mode == "first":
+            key = ordered_key(G)
+        else:
+            key, exact = design_key(G)
+            if not exact:
+                if G in self.other:
+                    return False
+                self.other[G] = True
+                return True
+        if key in self.keys:
+            return False
+        self.keys.add(key)
+        return True
+
+
+def _successors(
+    grammar: Grammar, G: nx.MultiDiGraph, mode: Mode
+) -> Iterator[tuple[Step, nx.MultiDiGraph]]:
+    index = HostIndex(G)
+    for rule in grammar.rules:
+        if mode == "first":
+            m = first_applicable_match(rule, G, index=index)
+            if m is not None:
+                yield Step(rule.name, 0), apply_rule(G, rule, m, check=False)
+        else:
+            for i, m in enumerate(applicable_matches(rule, G, index=index)):
+                yield Step(rule.name, i), apply_rule(G, rule, m, check=False)
+
+
+def count_designs(
+    grammar: Grammar,
+    max_steps: int,
+    *,
+    mode: Mode = "all",
+    keep_derivations: bool = False,
+    max_states: int | None = None,
+) -> CountResult:
+    """Count the distinct complete designs derivable in at most ``max_steps`` steps.
+
+    Parameters
+    ----------
+    grammar, max_steps
+        The grammar and the step budget.
+    mode
+        ``"all"`` matches or the original's ``"first"`` match per rule (see the module doc).
+    keep_derivations
+        Record one shortest derivation per design (more memory).
+    max_states
+        Refuse (:class:`ConfigError`) once more distinct states than this were expanded,
+        instead of running for hours.
+    """
+    if max_steps < 0:
+        raise ConfigError(f"max_steps must be >= 0, not {max_steps}")
+    if mode not in ("all", "first"):
+        raise ConfigError(f"mode must be 'all' or 'first', not {mode!r}")
+    result = CountResult(max_steps, mode)
+    per_step = _per_step(grammar)
+    seen = _Seen(mode)
+    G0 = initial_graph(grammar)
+    seen.add(G0)
+    frontier: list[tuple[nx.MultiDiGraph, tuple[Step, ...] | None]] = [
+        (G0, () if keep_derivations else None)
+    ]
+
+    def record(G: nx.MultiDiGraph, steps: tuple[Step, ...] | None, depth: int) -> None:
+        if is_complete(G):
+            h = canonical_hash(G)
+            if h not in result.designs:
+                result.designs[h] = steps
+                result.by_steps[depth] = result.by_steps.get(depth, 0) + 1
+
+    record(G0, frontier[0][1], 0)
+    for depth in range(max_steps):
+        remaining = max_steps - depth - 1
+        nxt: list[tuple[nx.MultiDiGraph, tuple[Step, ...] | None]] = []
+        for G, steps in frontier:
+            result.states += 1
+            if max_states is not None and result.states > max_states:
+                raise ConfigError(
+                    f"counting {grammar.name!r} within {max_steps} steps needs more than "
+                    f"{max_states} states; lower --max-steps or raise the state limit"
+                )
+            for step, H in _successors(grammar, G, mode):
+                if _lower_bound(H, per_step) > remaining or not seen.add(H):
+                    continue
+                path = None if steps is None else (*steps, step)
+                record(H, path, depth + 1)
+                nxt.append((H, path))
+        frontier = nxt
+    result.states += len(frontier)
+    return result
+
+
+def iter_derivations(
+    grammar: Grammar, max_steps: int, *, mode: Mode = "all"
+) -> Iterator[tuple[tuple[Step, ...], nx.MultiDiGraph]]:
+    """Every derivation of at most ``max_steps`` steps, one by one (the naive reference).
+
+    Lazily yields ``(steps, graph)`` in depth-first order, the empty derivation first.
+    Exponential in ``max_steps``: only for small budgets and for cross-checking.
+    """
+
+    def walk(G: nx.MultiDiGraph, steps: tuple[Step, ...]) -> Iterator:
+        yield steps, G
+        if len(steps) < max_steps:
+            for step, H in _successors(grammar, G, mode):
+                yield from walk(H, (*steps, step))
+
+    yield from walk(initial_graph(grammar), ())
