@@ -72,3 +72,11 @@ def test_reward_is_vectorised_over_states() -> None:
     upright = np.array([-1, 0, 0, 0, 0, 1, 0, 1, 0], dtype=float)
     rewards = forward_reward(np.tile(upright, (5, 1)), np.tile([0.5, 0, 0], (5, 1)))
     assert rewards == pytest.approx(np.full(5, 5.0))
+
+
+def test_an_environment_can_be_made_from_a_design_file(
+    frozen_lake_design, frozen_lake_robot
+) -> None:
+    env = make_env(frozen_lake_design, "frozen_lake", episode_steps=1)
+    assert env.action_spec().shape == (frozen_lake_robot.dof,)
+    assert env.step(np.zeros(frozen_lake_robot.dof)).first()
