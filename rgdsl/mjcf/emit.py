@@ -153,7 +153,8 @@ def _validate(robot: Robot) -> None:
             )
 
 
-def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
+def _new_spec() -> mujoco.MjSpec:
+    """An empty model with the original's options and a light to render by."""
     import mujoco
 
     spec = mujoco.MjSpec()
@@ -167,6 +168,12 @@ def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
     spec.worldbody.add_light(
         name="sun", pos=(0.0, 0.0, 4.0), dir=(0.3, 0.2, -1.0), castshadow=False
     )
+    return spec
+
+
+def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
+
+    spec = _new_spec()
     groups, in_body, body_pose = link_poses(robot)
     bodies: dict[int, mujoco.MjsBody] = {}
     for link in robot.links:
@@ -183,15 +190,12 @@ def _robot_spec(robot: Robot, config: ActuatorConfig) -> mujoco.MjSpec:
                 _add_hinge(body, link)
             bodies[group] = body
         _add_geom(bodies[group], link, *in_body[link.index])
+    parts: dict[int, list[tuple[Link, Vec3, Quat]]] = {group: [] for group in bodies}
+    for link in robot.links:
+        parts[groups[link.index]].append((link, *in_body[link.index]))
     for group, body in bodies.items():
-        parts = [
-            (link, *in_body[link.index]) for link in robot.links if groups[link.index] == group
-        ]
-        mass, com, full = composite_inertia(parts)
         body.explicitinertial = True
-        body.mass = mass
-        body.ipos = com
-        body.fullinertia = full
+        body.mass, body.ipos, body.fullinertia = composite_inertia(parts[group])
     for link in robot.dof_links:
         _add_actuator(spec, link, config)
     return spec

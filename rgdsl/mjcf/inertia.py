@@ -52,6 +52,7 @@ def composite_inertia(
     centres = np.array([pos for _, pos, _ in parts], dtype=float)
     total = float(masses.sum())
     com = (masses[:, None] * centres).sum(axis=0) / total
+    com[np.abs(com) < 1e-15] = 0.0
     inertia = np.zeros((3, 3))
     for (link, pos, quat), m in zip(parts, masses, strict=True):
         rot = _rotation(quat)
