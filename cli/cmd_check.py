@@ -71,8 +71,11 @@ def check(files: tuple[str, ...], strict: bool, fmt: str) -> None:
                 click.echo(
                     f"{r.path}: ok: grammar '{g.name}', {len(g.rules)} rules, "
                     f"hash {g.content_hash[:12]}"
-                    + (f" ({r.warnings} warning{'s' if r.warnings != 1 else ''})"
-                       if r.warnings else "")
+                    + (
+                        f" ({r.warnings} warning{'s' if r.warnings != 1 else ''})"
+                        if r.warnings
+                        else ""
+                    )
                 )
         click.echo(
             f"{len(reports)} file{'s' if len(reports) != 1 else ''} checked: "

@@ -70,8 +70,7 @@ def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
         verb = "would be reformatted" if check_only else "reformatted"
         click.echo(
             f"{changed} file{'s' if changed != 1 else ''} {verb}, "
-            f"{len(paths) - changed - failed} unchanged"
-            + (f", {failed} failed" if failed else ""),
+            f"{len(paths) - changed - failed} unchanged" + (f", {failed} failed" if failed else ""),
             err=True,
         )
     raise SystemExit(1 if failed or (check_only and changed) else 0)

@@ -9,6 +9,7 @@ Layers, imported in one direction: ``ast`` (syntax tree) ← ``parse`` (text →
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 from rgdsl.derive.grammar import Grammar
@@ -55,12 +56,22 @@ def load_grammar(name_or_path: str | Path) -> Grammar:
     from rgdsl.resources import resolve
 
     path = resolve("grammars", name_or_path)
+    try:
+        stat = path.stat()
+    except OSError:
+        return _load(str(path), 0, 0)
+    return _load(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@lru_cache(maxsize=32)
+def _load(path: str, mtime_ns: int, size: int) -> Grammar:
+    """Compile ``path``; cached per (path, mtime, size) since grammars are immutable."""
     text, diags = read_source(path)
     if text is None:
-        raise_for(str(path), diags)
-    grammar, diags = compile_source(text, path=str(path))  # type: ignore[arg-type]
+        raise_for(path, diags)
+    grammar, diags = compile_source(text, path=path)  # type: ignore[arg-type]
     if grammar is None:
-        raise_for(str(path), diags)
+        raise_for(path, diags)
     return grammar  # type: ignore[return-value]
 
 

@@ -4,7 +4,8 @@ The tree is what the parser (:mod:`rgdsl.lang.parse`) produces and what the comp
 (:mod:`rgdsl.lang.lower`) and the formatter (:mod:`rgdsl.lang.fmt`) read. It keeps the source
 as written (number lexemes, unit spellings, statement order) so the formatter can reprint it;
 all meaning (SI conversion, name resolution) is left to the compiler. Spans are excluded from
-equality, so two texts that differ only in layout and comments parse to equal trees.
+equality, so two texts that differ only in layout and comments parse to equal trees (every ``span``
+field is ``field(default=None, compare=False, repr=False)``).
 """
 
 from __future__ import annotations
@@ -40,18 +41,12 @@ __all__ = [
 ]
 
 
-
-def _nospan() -> Span | None:
-    """A span field: kept for messages, excluded from equality and repr."""
-    return field(default=None, compare=False, repr=False)
-
-
 @dataclass(frozen=True)
 class Name:
     """An identifier as written."""
 
     text: str
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -60,8 +55,8 @@ class Quantity:
 
     text: str
     unit: str | None = None
-    span: Span | None = _nospan()
-    unit_span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
+    unit_span: Span | None = field(default=None, compare=False, repr=False)
 
     @property
     def number(self) -> float:
@@ -73,13 +68,13 @@ class Word:
     """A bare identifier used as a value (``capsule``, ``hinge``, ``velocity``)."""
 
     text: str
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
 class Boolean:
     value: bool
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -87,7 +82,7 @@ class Vector:
     """``[a, b, c]``: a list of quantities (axes, colours, limit pairs)."""
 
     items: tuple[Quantity, ...]
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -96,7 +91,7 @@ class Rotation:
 
     angle: Quantity
     axis: Vector
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 Value = Quantity | Word | Boolean | Vector | Rotation
@@ -106,13 +101,13 @@ Value = Quantity | Word | Boolean | Vector | Rotation
 class Attr:
     key: Name
     value: Value
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
 class AttrBlock:
     attrs: tuple[Attr, ...]
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -120,25 +115,25 @@ class Pragma:
     """``rg VERSION``: the language version; must come first."""
 
     version: str
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
 class GrammarDecl:
     name: Name
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
 class StartDecl:
     symbol: Name
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
 class MaxStepsDecl:
     text: str
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -148,7 +143,7 @@ class SymbolDecl:
     kind: Literal["node", "edge"]
     terminal: bool
     names: tuple[Name, ...]
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -160,7 +155,7 @@ class TypeDecl:
     symbol: Name | None
     base: Name | None
     attrs: AttrBlock
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -170,7 +165,7 @@ class NodeStmt:
     name: Name
     target: Name | None = None
     attrs: AttrBlock | None = None
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -183,7 +178,7 @@ class EdgeStmt:
     attrs: AttrBlock | None = None
     mirrored: bool = False
     alias: Name | None = None
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -192,7 +187,7 @@ class Block:
 
     side: Literal["lhs", "rhs"]
     stmts: tuple[NodeStmt | EdgeStmt, ...]
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -200,7 +195,7 @@ class RuleBlock:
     name: Name
     lhs: Block
     rhs: Block
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -210,18 +205,11 @@ class RuleRefine:
     name: Name
     source: Name
     target: Name
-    span: Span | None = _nospan()
+    span: Span | None = field(default=None, compare=False, repr=False)
 
 
 Item = (
-    Pragma
-    | GrammarDecl
-    | StartDecl
-    | MaxStepsDecl
-    | SymbolDecl
-    | TypeDecl
-    | RuleBlock
-    | RuleRefine
+    Pragma | GrammarDecl | StartDecl | MaxStepsDecl | SymbolDecl | TypeDecl | RuleBlock | RuleRefine
 )
 
 

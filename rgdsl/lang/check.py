@@ -17,13 +17,17 @@ reachable
 
 Findings (codes in ``docs/diagnostics.md``): RG320 unproductive nonterminal, RG321 unreachable
 symbol, RG322 unreachable rule, RG323 rule that can never match, RG324 duplicate rule,
-RG325 unused symbol, RG326 unused type — all warnings — and the tree-building errors RG327
-(a node gets edges from two different parents) and RG329 (a rule creates a directed cycle),
-plus the warning RG328 (an edge into a kept node whose own parent edge the rule does not
-consume).
+RG325 unused symbol, RG326 unused type, and the tree-building findings RG327 (a node gets
+edges from two different parents), RG328 (an edge into a kept node whose own parent edge the
+rule does not consume) and RG329 (a rule creates a directed cycle). All are warnings: the
+original accepts
+such rules (its builder, like rgdsl's, unfolds a DAG by duplicating shared subtrees), so an
+imported grammar still compiles; ``rgc check --strict`` fails on them.
 
-The robot builder unfolds the design graph into a kinematic tree; it needs every node's
-incoming edges to come from one parent (parallel edges, like a mirrored pair, are fine).
+The robot builder unfolds the design graph into a kinematic tree, one copy of a node per edge
+path into it. A mirrored pair (parallel edges from one parent) is the intended use of that; a
+node with edges from two *different* parents gets duplicated under both, and a cycle cannot be
+unfolded at all.
 """
 
 from __future__ import annotations
@@ -42,10 +46,6 @@ CONNECTOR = "<connector>"
 
 def _warn(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
     return Diagnostic(code, Severity.WARNING, message, span, help=help)
-
-
-def _error(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
-    return Diagnostic(code, Severity.ERROR, message, span, help=help)
 
 
 def required(rule: Rule) -> set[str]:
@@ -123,10 +123,10 @@ def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
             node = rule.rhs_nodes[target]
             names = ", ".join(sorted(rule.rhs_nodes[s].name for s in sources))
             out.append(
-                _error(
+                _warn(
                     "RG327",
                     f"rule '{rule.name}': node '{node.name}' gets edges from several parents "
-                    f"({names}); a robot is a tree, so every link has one parent",
+                    f"({names}); the robot builder would build one copy of it under each",
                     node.span or rule.span,
                     "connect the node to one parent (parallel edges from it, such as a "
                     "mirrored pair, are fine)",
@@ -143,8 +143,7 @@ def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
                     f"{node.name} goes into a kept node whose own parent edge the rule does not "
                     "match, so the node may end up with two parents",
                     e.span or rule.span,
-                    f"match its parent edge on the left (`p -> {node.name}`) and move or "
-                    "delete it",
+                    f"match its parent edge on the left (`p -> {node.name}`) and move or delete it",
                 )
             )
     # directed cycle among the right-hand edges
@@ -164,10 +163,10 @@ def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
     for v in list(succ):
         if v not in state and visit(v):
             out.append(
-                _error(
+                _warn(
                     "RG329",
-                    f"rule '{rule.name}': the right-hand edges form a directed cycle; "
-                    "a design must unfold into a tree",
+                    f"rule '{rule.name}': the right-hand edges form a directed cycle, "
+                    "which cannot be unfolded into a robot",
                     rule.span,
                     "remove an edge of the cycle",
                 )
@@ -246,8 +245,7 @@ def analyse(
             out.append(
                 _warn(
                     "RG322",
-                    f"rule '{rule.name}' is unreachable from the start symbol "
-                    f"'{grammar.start}'",
+                    f"rule '{rule.name}' is unreachable from the start symbol '{grammar.start}'",
                     rule.span,
                     None,
                 )

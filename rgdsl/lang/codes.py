@@ -72,9 +72,9 @@ CODES: dict[str, tuple[Severity, str]] = {
     "RG324": (W, "duplicate rule"),
     "RG325": (W, "unused symbol"),
     "RG326": (W, "unused component type"),
-    "RG327": (E, "a node with edges from several parents (not a tree)"),
+    "RG327": (W, "a node with edges from several parents (not a tree)"),
     "RG328": (W, "an edge into a kept node that may already have a parent"),
-    "RG329": (E, "a rule that creates a directed cycle"),
+    "RG329": (W, "a rule that creates a directed cycle"),
 }
 
 

@@ -151,8 +151,10 @@ class _Printer:
         line = self.stmt_inline(s)
         start, end = self.off(s.span), self.off(s.span, end=True)
         tail = self.stmt_tail(s)
-        needs_expand = s.attrs is not None and s.attrs.attrs and (
-            self.has_comment(s.attrs.span) or len(INDENT * depth) + len(line) > LINE_WIDTH
+        needs_expand = (
+            s.attrs is not None
+            and s.attrs.attrs
+            and (self.has_comment(s.attrs.span) or len(INDENT * depth) + len(line) > LINE_WIDTH)
         )
         if not needs_expand:
             self.emit(depth, line, start, end)

@@ -25,15 +25,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
-from rgdsl.derive.attrs import LINK_FIELDS, JointAttrs, LinkAttrs
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
 from rgdsl.derive.rule import (
     EdgeLabel,
     NodeLabel,
-    PatternEdge,
-    PatternNode,
-    RhsEdge,
-    RhsNode,
     Rule,
 )
 from rgdsl.diag import Diagnostic, Severity, Span

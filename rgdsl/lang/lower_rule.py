@@ -323,9 +323,15 @@ def lower_refine(env: _Lowering, item: ast.RuleRefine) -> Rule | None:
         return None
     return Rule(
         rule,
-        (PatternNode("parent", None, item.source.span), PatternNode("child", None, item.source.span)),
+        (
+            PatternNode("parent", None, item.source.span),
+            PatternNode("child", None, item.source.span),
+        ),
         (PatternEdge(0, 1, source, None, item.source.span),),
-        (RhsNode("parent", 0, None, (), item.target.span), RhsNode("child", 1, None, (), item.target.span)),
+        (
+            RhsNode("parent", 0, None, (), item.target.span),
+            RhsNode("child", 1, None, (), item.target.span),
+        ),
         (RhsEdge(0, 1, elabel, None, item.target.span),),
         span,
     )

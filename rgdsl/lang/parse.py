@@ -17,11 +17,11 @@ is unfinished"). Positions are mapped back to the whole file; lark's end-of-inpu
 from __future__ import annotations
 
 import re
+import threading
 from functools import lru_cache
 from typing import Any
 
-from lark import Lark, Token, Transformer, UnexpectedInput, v_args
-from lark.tree import Meta
+from lark import Lark, Token, Transformer, UnexpectedInput
 
 from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
@@ -42,18 +42,33 @@ MAX_SOURCE_BYTES = 2 * 1024 * 1024
 MAX_SYNTAX_ERRORS = 50
 
 
+#: lark options of the ``.rg`` parser (the tests build a ``strict=True`` twin from them).
+PARSER_OPTIONS: dict[str, Any] = {
+    "parser": "lalr",
+    "lexer": "contextual",
+    "propagate_positions": True,
+    "maybe_placeholders": True,
+}
+
+
 @lru_cache(maxsize=1)
 def get_parser() -> Lark:
-    """The process-wide LALR parser for ``.rg`` (built once; lark caches its tables on disk)."""
-    return Lark.open_from_package(
-        "rgdsl.lang",
-        "rg.lark",
-        parser="lalr",
-        lexer="contextual",
-        propagate_positions=True,
-        maybe_placeholders=True,
-        cache=True,
+    """The process-wide LALR parser for ``.rg`` that builds lark trees (built once; lark
+    caches its tables on disk). Used for error recovery and the syntax-error catalogue."""
+    return Lark.open_from_package("rgdsl.lang", "rg.lark", cache=True, **PARSER_OPTIONS)
+
+
+@lru_cache(maxsize=1)
+def _ast_parser() -> tuple[Lark, _ToAst]:
+    """A twin parser that builds the syntax tree directly while parsing (no lark tree)."""
+    transformer = _ToAst("<string>")
+    parser = Lark.open_from_package(
+        "rgdsl.lang", "rg.lark", transformer=transformer, **PARSER_OPTIONS
     )
+    return parser, transformer
+
+
+_AST_LOCK = threading.Lock()
 
 
 def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
@@ -90,14 +105,14 @@ def parse_text(text: str, *, path: str = "<string>") -> tuple[ast.Module | None,
     """Parse ``text``; returns the module, or ``None`` and one diagnostic per broken statement."""
     if len(text) > MAX_SOURCE_BYTES:
         return decode_source(text.encode("utf-8", "replace"), path)  # type: ignore[return-value]
-    parser = get_parser()
+    parser, transformer = _ast_parser()
     try:
-        tree = parser.parse(text)
+        with _AST_LOCK:
+            transformer.path = path
+            module = parser.parse(text)
     except UnexpectedInput:
         return None, _collect_errors(text, path)
-    except RecursionError:  # pragma: no cover - LALR is iterative; belt and braces
-        return None, [Diagnostic("RG100", Severity.ERROR, "input is nested too deeply")]
-    return _ToAst(path).transform(tree), []
+    return module, []
 
 
 # --------------------------------------------------------------------------------------------
@@ -109,15 +124,29 @@ def _tok_span(path: str, tok: Token) -> Span:
     return Span(path, tok.line or 1, tok.column or 1, tok.end_line, tok.end_column)
 
 
-def _meta_span(path: str, meta: Meta) -> Span | None:
-    if getattr(meta, "empty", True):
-        return None
-    return Span(path, meta.line, meta.column, meta.end_line, meta.end_column)
+def _flat(children: Any) -> Any:
+    """(line, col, end_line, end_col) of every positioned leaf, in order."""
+    for c in children:
+        if c is None:
+            continue
+        if isinstance(c, Token):
+            yield (c.line, c.column, c.end_line, c.end_column)
+        elif isinstance(c, (list, tuple)):
+            yield from _flat(c)
+        elif isinstance(c, Span):
+            yield (c.line, c.column, c.end_line, c.end_column)
+        else:
+            span = getattr(c, "span", None)
+            if span is not None:
+                yield (span.line, span.column, span.end_line, span.end_column)
 
 
-@v_args(meta=True)
 class _ToAst(Transformer):
-    """lark tree → :mod:`rgdsl.lang.ast`; one method per grammar rule."""
+    """lark tree → :mod:`rgdsl.lang.ast`; one method per grammar rule.
+
+    It runs inside the LALR parser (lark's tree-less mode), where rule positions are not
+    available, so each node's span is computed from its children's (tokens or nodes).
+    """
 
     def __init__(self, path: str) -> None:
         super().__init__()
@@ -126,93 +155,100 @@ class _ToAst(Transformer):
     def _name(self, tok: Token | None) -> ast.Name | None:
         return None if tok is None else ast.Name(str(tok), _tok_span(self.path, tok))
 
-    def _sp(self, meta: Meta) -> Span | None:
-        return _meta_span(self.path, meta)
+    def _sp(self, children: list[Any]) -> Span | None:
+        first = last = None
+        for c in _flat(children):
+            if first is None:
+                first = c
+            last = c
+        if first is None or last is None:
+            return None
+        return Span(self.path, first[0], first[1], last[2], last[3])
 
-    def start(self, meta: Meta, items: list[Any]) -> ast.Module:
+    def start(self, items: list[Any]) -> ast.Module:
         return ast.Module(tuple(items), path=self.path)
 
-    def pragma(self, meta: Meta, c: list[Any]) -> ast.Pragma:
-        return ast.Pragma(str(c[1]), self._sp(meta))
+    def pragma(self, c: list[Any]) -> ast.Pragma:
+        return ast.Pragma(str(c[1]), self._sp(c))
 
-    def grammar_decl(self, meta: Meta, c: list[Any]) -> ast.GrammarDecl:
-        return ast.GrammarDecl(self._name(c[1]), self._sp(meta))
+    def grammar_decl(self, c: list[Any]) -> ast.GrammarDecl:
+        return ast.GrammarDecl(self._name(c[1]), self._sp(c))
 
-    def start_decl(self, meta: Meta, c: list[Any]) -> ast.StartDecl:
-        return ast.StartDecl(self._name(c[1]), self._sp(meta))
+    def start_decl(self, c: list[Any]) -> ast.StartDecl:
+        return ast.StartDecl(self._name(c[1]), self._sp(c))
 
-    def max_steps_decl(self, meta: Meta, c: list[Any]) -> ast.MaxStepsDecl:
-        return ast.MaxStepsDecl(str(c[1]), self._sp(meta))
+    def max_steps_decl(self, c: list[Any]) -> ast.MaxStepsDecl:
+        return ast.MaxStepsDecl(str(c[1]), self._sp(c))
 
-    def name_list(self, meta: Meta, c: list[Any]) -> tuple[ast.Name, ...]:
+    def name_list(self, c: list[Any]) -> tuple[ast.Name, ...]:
         return tuple(self._name(t) for t in c if t.type == "NAME")
 
-    def symbol_decl(self, meta: Meta, c: list[Any]) -> ast.SymbolDecl:
-        return ast.SymbolDecl(str(c[0]), False, c[1], self._sp(meta))
+    def symbol_decl(self, c: list[Any]) -> ast.SymbolDecl:
+        return ast.SymbolDecl(str(c[0]), False, c[1], self._sp(c))
 
-    def terminal_decl(self, meta: Meta, c: list[Any]) -> ast.SymbolDecl:
-        return ast.SymbolDecl(str(c[1]), True, c[2], self._sp(meta))
+    def terminal_decl(self, c: list[Any]) -> ast.SymbolDecl:
+        return ast.SymbolDecl(str(c[1]), True, c[2], self._sp(c))
 
-    def _type(self, kind: str, meta: Meta, c: list[Any]) -> ast.TypeDecl:
+    def _type(self, kind: str, c: list[Any]) -> ast.TypeDecl:
         # LINK NAME [COLON NAME] [FROM NAME] attr_block
         _, name, _, symbol, _, base, attrs = c
         return ast.TypeDecl(
-            kind, self._name(name), self._name(symbol), self._name(base), attrs, self._sp(meta)
+            kind, self._name(name), self._name(symbol), self._name(base), attrs, self._sp(c)
         )
 
-    def link_type(self, meta: Meta, c: list[Any]) -> ast.TypeDecl:
-        return self._type("link", meta, c)
+    def link_type(self, c: list[Any]) -> ast.TypeDecl:
+        return self._type("link", c)
 
-    def joint_type(self, meta: Meta, c: list[Any]) -> ast.TypeDecl:
-        return self._type("joint", meta, c)
+    def joint_type(self, c: list[Any]) -> ast.TypeDecl:
+        return self._type("joint", c)
 
-    def attr_block(self, meta: Meta, c: list[Any]) -> ast.AttrBlock:
-        return ast.AttrBlock(tuple(a for a in c if isinstance(a, ast.Attr)), self._sp(meta))
+    def attr_block(self, c: list[Any]) -> ast.AttrBlock:
+        return ast.AttrBlock(tuple(a for a in c if isinstance(a, ast.Attr)), self._sp(c))
 
-    def attr(self, meta: Meta, c: list[Any]) -> ast.Attr:
-        return ast.Attr(self._name(c[0]), c[2], self._sp(meta))
+    def attr(self, c: list[Any]) -> ast.Attr:
+        return ast.Attr(self._name(c[0]), c[2], self._sp(c))
 
-    def quantity(self, meta: Meta, c: list[Any]) -> ast.Quantity:
+    def quantity(self, c: list[Any]) -> ast.Quantity:
         number, unit = c
         text, unit_span = (None, None) if unit is None else unit
-        return ast.Quantity(str(number), text, self._sp(meta), unit_span)
+        return ast.Quantity(str(number), text, self._sp(c), unit_span)
 
-    def unit(self, meta: Meta, c: list[Any]) -> tuple[str, Span | None]:
-        return "".join(str(t) for t in c if t is not None), self._sp(meta)
+    def unit(self, c: list[Any]) -> tuple[str, Span | None]:
+        return "".join(str(t) for t in c if t is not None), self._sp(c)
 
-    def word(self, meta: Meta, c: list[Any]) -> ast.Word:
-        return ast.Word(str(c[0]), self._sp(meta))
+    def word(self, c: list[Any]) -> ast.Word:
+        return ast.Word(str(c[0]), self._sp(c))
 
-    def boolean(self, meta: Meta, c: list[Any]) -> ast.Boolean:
-        return ast.Boolean(c[0].type == "TRUE", self._sp(meta))
+    def boolean(self, c: list[Any]) -> ast.Boolean:
+        return ast.Boolean(c[0].type == "TRUE", self._sp(c))
 
-    def vector(self, meta: Meta, c: list[Any]) -> ast.Vector:
-        return ast.Vector(tuple(q for q in c if isinstance(q, ast.Quantity)), self._sp(meta))
+    def vector(self, c: list[Any]) -> ast.Vector:
+        return ast.Vector(tuple(q for q in c if isinstance(q, ast.Quantity)), self._sp(c))
 
-    def rotation(self, meta: Meta, c: list[Any]) -> ast.Rotation:
-        return ast.Rotation(c[0], c[2], self._sp(meta))
+    def rotation(self, c: list[Any]) -> ast.Rotation:
+        return ast.Rotation(c[0], c[2], self._sp(c))
 
-    def rule_block(self, meta: Meta, c: list[Any]) -> ast.RuleBlock:
-        return ast.RuleBlock(self._name(c[1]), c[3], c[4], self._sp(meta))
+    def rule_block(self, c: list[Any]) -> ast.RuleBlock:
+        return ast.RuleBlock(self._name(c[1]), c[3], c[4], self._sp(c))
 
-    def rule_refine(self, meta: Meta, c: list[Any]) -> ast.RuleRefine:
-        return ast.RuleRefine(self._name(c[1]), self._name(c[3]), self._name(c[5]), self._sp(meta))
+    def rule_refine(self, c: list[Any]) -> ast.RuleRefine:
+        return ast.RuleRefine(self._name(c[1]), self._name(c[3]), self._name(c[5]), self._sp(c))
 
-    def _block(self, side: str, meta: Meta, c: list[Any]) -> ast.Block:
+    def _block(self, side: str, c: list[Any]) -> ast.Block:
         stmts = tuple(s for s in c if isinstance(s, (ast.NodeStmt, ast.EdgeStmt)))
-        return ast.Block(side, stmts, self._sp(meta))
+        return ast.Block(side, stmts, self._sp(c))
 
-    def lhs_block(self, meta: Meta, c: list[Any]) -> ast.Block:
-        return self._block("lhs", meta, c)
+    def lhs_block(self, c: list[Any]) -> ast.Block:
+        return self._block("lhs", c)
 
-    def rhs_block(self, meta: Meta, c: list[Any]) -> ast.Block:
-        return self._block("rhs", meta, c)
+    def rhs_block(self, c: list[Any]) -> ast.Block:
+        return self._block("rhs", c)
 
-    def node_stmt(self, meta: Meta, c: list[Any]) -> ast.NodeStmt:
+    def node_stmt(self, c: list[Any]) -> ast.NodeStmt:
         name, _, target, attrs = c
-        return ast.NodeStmt(self._name(name), self._name(target), attrs, self._sp(meta))
+        return ast.NodeStmt(self._name(name), self._name(target), attrs, self._sp(c))
 
-    def edge_stmt(self, meta: Meta, c: list[Any]) -> ast.EdgeStmt:
+    def edge_stmt(self, c: list[Any]) -> ast.EdgeStmt:
         source, _, target, _, label, attrs, mirrored, _, alias = c
         return ast.EdgeStmt(
             self._name(source),
@@ -221,7 +257,7 @@ class _ToAst(Transformer):
             attrs,
             mirrored is not None,
             self._name(alias),
-            self._sp(meta),
+            self._sp(c),
         )
 
 

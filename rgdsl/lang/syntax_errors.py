@@ -69,7 +69,7 @@ SYNTAX_ERRORS: tuple[SyntaxErrorEntry, ...] = (
         "RG107",
         "expected '{' or ':' after the rule name",
         "a rule is `rule NAME { lhs { ... } rhs { ... } }` or `rule NAME: SYMBOL => TARGET`",
-        ("rule r lhs { }", "rule r rule", "rule r"),
+        ("rule r lhs { }", "rule r -> x", "rule r"),
     ),
     SyntaxErrorEntry(
         "RG109",
@@ -187,10 +187,22 @@ def _expected(names: set[str] | frozenset[str] | None) -> str:
     return "expected " + ", ".join(shown)
 
 
+_EXAMPLE_ERRORS: dict[str, UnexpectedInput] = {}
+
+
 def _parse_example(text: str) -> object:
+    """Parse a catalogue example, remembering its (deterministic) error: classification
+    then costs no parsing after the first time."""
+    err = _EXAMPLE_ERRORS.get(text)
+    if err is not None:
+        raise err.with_traceback(None)
     from rgdsl.lang.parse import get_parser
 
-    return get_parser().parse(text)
+    try:
+        return get_parser().parse(text)
+    except UnexpectedInput as e:
+        _EXAMPLE_ERRORS[text] = e
+        raise
 
 
 def classify(err: UnexpectedInput) -> str | None:
@@ -244,15 +256,26 @@ def describe_syntax_error(
             help=_CHAR_HELP.get(char, _expected(err.allowed) or None),
         )
 
-    expected = _expected(getattr(err, "accepts", None) or getattr(err, "expected", None))
+    expects = set(getattr(err, "accepts", None) or getattr(err, "expected", None) or ())
+    expected = _expected(expects)
     where = f" before '{cut_by}'" if at_end and cut_by else ""
+    if at_end and cut_by and expects == {"NAME"} and cut_by.upper() in KEYWORDS:
+        return Diagnostic(
+            "RG108",
+            Severity.ERROR,
+            f"'{cut_by}' is a keyword and cannot be used as a name",
+            Span(path, line, col, line, col + len(cut_by)),
+            help=f"choose another name, e.g. '{cut_by}_'",
+        )
     code = classify(err)
     if code is not None:
         entry = _CATALOGUE[code]
         notes = [expected] if expected else []
         if where:
             notes.append(f"the statement is cut short by '{cut_by}'")
-        return Diagnostic(code, Severity.ERROR, entry.message, span, help=entry.help, notes=tuple(notes))
+        return Diagnostic(
+            code, Severity.ERROR, entry.message, span, help=entry.help, notes=tuple(notes)
+        )
     if at_end:
         message = (
             f"unexpected '{cut_by}': the statement before it is unfinished"
@@ -262,7 +285,6 @@ def describe_syntax_error(
         return Diagnostic("RG102", Severity.ERROR, message, span, help=expected or None)
     tok = err.token  # type: ignore[union-attr]
     end = Span(path, line, col, line, col + len(str(tok)))
-    expects = getattr(err, "accepts", None) or getattr(err, "expected", set())
     if tok.type in KEYWORDS and "NAME" in expects:
         return Diagnostic(
             "RG108",

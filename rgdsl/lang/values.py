@@ -205,9 +205,7 @@ def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
         return v.text
     if spec.kind == "bool":
         if not isinstance(v, ast.Boolean):
-            raise _Bad(
-                _err("RG203", f"'{name}' is true or false", v.span, f"write `{name}: true`")
-            )
+            raise _Bad(_err("RG203", f"'{name}' is true or false", v.span, f"write `{name}: true`"))
         return v.value
     if spec.kind == "vec3":
         vec = _vector(v, name, 3, None)
