@@ -176,6 +176,8 @@ def eval_cmd(
     nthread = result.config.get("nthread")
     click.echo(f"sim steps   {result.sim_steps:,}  ({result.steps_per_second:,.0f} steps/s)")
     click.echo(f"wall time   {result.wall_time:.2f} s on {nthread} thread(s)")
+    if result.diverged_samples:
+        click.echo(f"note        {result.diverged_samples} rollout(s) diverged and got weight 0")
     if output is not None:
         output.write_text(result.to_json(), encoding="utf-8")
         click.echo(f"wrote {output}")

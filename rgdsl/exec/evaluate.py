@@ -73,6 +73,8 @@ class EvalResult:
         Seconds per phase (``build``, and the controller's own phases).
     design : str or None
         A label for the design (e.g. the file it came from).
+    diverged_samples : int
+        MPPI rollouts that diverged and were given weight 0.
     """
 
     reward: float | None
@@ -90,6 +92,7 @@ class EvalResult:
     timestep: float = 1.0 / 240.0
     timings: dict[str, float] = field(default_factory=dict)
     design: str | None = None
+    diverged_samples: int = 0
 
     @property
     def steps_per_second(self) -> float:
@@ -296,5 +299,6 @@ def evaluate(
         wall_time=wall,
         controls=outcome.controls,
         timings={"build": build, **outcome.timings},
+        diverged_samples=outcome.diverged_samples,
         **{**common, "control_interval": outcome.control_interval},
     )
