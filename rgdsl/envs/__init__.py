@@ -1,4 +1,9 @@
-"""dm_control environments of rgdsl robots: ``make_env(robot_or_design, terrain, ...)``."""
+"""dm_control environments of rgdsl robots.
+
+``make_env(robot_or_design, terrain, ...)`` is a plain ``dm_env`` environment that steps like
+the original; ``rgdsl.envs.walker.RgdslWalker`` (imported on its own, it pulls in
+``dm_control.locomotion``) is a composer Walker for dm_control's stock tasks and arenas.
+"""
 
 from __future__ import annotations
 
