@@ -63,7 +63,7 @@ def _ast_parser() -> tuple[Lark, _ToAst]:
     """A twin parser that builds the syntax tree directly while parsing (no lark tree)."""
     transformer = _ToAst("<string>")
     parser = Lark.open_from_package(
-        "rgdsl.lang", "rg.lark", transformer=transformer, **PARSER_OPTIONS
+        "rgdsl.lang", "rg.lark", transformer=transformer, cache=True, **PARSER_OPTIONS
     )
     return parser, transformer
 
