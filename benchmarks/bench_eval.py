@@ -1,7 +1,7 @@
 """Evaluation throughput against the simulator's own speed limit.
 
-For a few designs (real designs derived from the original apr30 grammar when the shared
-grammars are present, the hand-written control test robots otherwise) this prints:
+For a few designs (three derived from the shipped standard grammar, small to large, and
+the hand-written control test robots) this prints:
 
 - ``floor``: raw ``mujoco.rollout`` sim steps per second on 1 thread for the same model,
   batch and rollout length as one MPPI update (random zero-order-hold controls);
@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
-from pathlib import Path
 
 import mujoco
 import mujoco.rollout
@@ -29,35 +28,30 @@ import numpy as np
 from rgdsl.control import get_profile, initial_state, run_episode
 from rgdsl.control.testmodels import load_legged_robot
 
-SHARED = Path(__file__).resolve().parents[1] / "../shared/original-grammars/grammar_apr30.dot"
-#: (label, rule indices) of apr30 designs, small to large
+#: (label, rule indices in the shipped standard grammar = the original apr30 numbering),
+#: small to large; the first and last are random derivations (numpy rng 0, draws 0 and 35)
 DESIGNS = [
-    (
-        "apr30 frozen-lake (README)",
-        [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8],
-    ),
+    ("standard, 4 hinges", "0,12,10,3,1,3,1,1,1,2,16,9,13,6,10,13,5,3,3,7"),
+    ("README frozen-lake, 10 hinges", "0,1,1,1,6,7,10,11,13,2,4,3,4,16,8,14,4,8,3,15,15,5,3,9,8"),
+    ("standard, 16 hinges", "0,7,13,6,2,15,9,4,9,16,4,16,9,4,17,4,14,4,14,4,18,9,4,18,8,5,9,9,9"),
 ]
 
 
+def _ints(text: str) -> list[int]:
+    return [int(x) for x in text.split(",")]
+
+
 def real_models() -> list[tuple[str, mujoco.MjModel]]:
-    """Derived designs compiled on the flat terrain (empty if a stage is missing)."""
-    try:
-        from rgdsl.derive import replay, replay_indices
-        from rgdsl.lang.dot_import import load_dot
-        from rgdsl.mjcf.compile import compile_model
-        from rgdsl.robot import build_robot
-        from rgdsl.terrain import load_terrain
-    except ImportError:
-        return []
-    if not SHARED.is_file():
-        return []
-    grammar = load_dot(str(SHARED))
-    flat = load_terrain("flat")
-    out = []
-    for label, seq in DESIGNS:
-        robot = build_robot(replay(grammar, replay_indices(grammar, seq)))
-        out.append((label, compile_model(robot, flat)))
-    return out
+    """Designs derived from the shipped grammar, compiled on the flat terrain."""
+    from rgdsl.derive import replay, replay_indices
+    from rgdsl.exec.evaluate import build_model
+    from rgdsl.lang import load_grammar
+
+    grammar = load_grammar("standard")
+    return [
+        (label, build_model(replay(grammar, replay_indices(grammar, _ints(seq))), "flat"))
+        for label, seq in DESIGNS
+    ]
 
 
 def floor_steps_per_second(model: mujoco.MjModel, nsample: int, nstep: int, repeat: int) -> float:
