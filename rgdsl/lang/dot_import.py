@@ -700,7 +700,7 @@ def _joint_attrs(attrs: dict[str, _Attr]) -> JointAttrs:
 
 
 class _Builder:
-    """Turns parsed digraphs into rules, collecting symbols in order of first appearance."""
+    """Turns parsed digraphs into rules and collects the labels that become symbols."""
 
     def __init__(self, diags: list[Diagnostic]) -> None:
         self.diags = diags
@@ -751,13 +751,16 @@ class _Builder:
         return EdgeLabel(label, mirror=mirror)
 
     def collect_symbols(self, g: _Digraph) -> None:
+        """Record the labels ``g`` uses; a terminal's own label is dropped, so it is no symbol."""
         for node in g.nodes.values():
-            for key in ("require_label", "label"):
+            keys = ("require_label",) if "shape" in node.attrs else ("require_label", "label")
+            for key in keys:
                 value = _get(node.attrs, key, "")
                 if value:
                     self.node_symbols.setdefault(value, None)
         for edge in g.edges:
-            for key in ("require_label", "label"):
+            terminal = _get(edge.attrs, "type", "none") != "none"
+            for key in ("require_label",) if terminal else ("require_label", "label"):
                 value = _get(edge.attrs, key, "")
                 if value:
                     self.edge_symbols.setdefault(value, None)

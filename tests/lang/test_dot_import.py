@@ -435,6 +435,15 @@ def test_label_clashing_with_a_terminal_symbol_is_an_error():
     assert [d.code for d in errors] == ["RG165"]
 
 
+def test_label_of_a_terminal_link_is_dropped_with_a_warning_and_declares_no_symbol():
+    grammar, diags = import_dot(
+        'digraph r { subgraph L { a [require_label="a"] } '
+        'subgraph R { a [shape=capsule, label="finished"] } }'
+    )
+    assert [d.code for d in diags] == ["RG163"]
+    assert "finished" not in {s.name for s in grammar.symbols}
+
+
 def test_trailing_junk_is_an_error_not_ignored():
     rule = 'digraph r { subgraph L { a [require_label="a"] } subgraph R { a [label="b"] } }\n'
     _, errors = errors_of(rule + "oops\n")
