@@ -69,7 +69,8 @@ def check(files: tuple[str, ...], strict: bool, fmt: str) -> None:
             if r.grammar is not None:
                 g = r.grammar
                 click.echo(
-                    f"{r.path}: ok: grammar '{g.name}', {len(g.rules)} rules, "
+                    f"{r.path}: ok: grammar '{g.name}', {len(g.rules)} "
+                    f"rule{'s' if len(g.rules) != 1 else ''}, "
                     f"hash {g.content_hash[:12]}"
                     + (
                         f" ({r.warnings} warning{'s' if r.warnings != 1 else ''})"

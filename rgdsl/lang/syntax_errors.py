@@ -244,6 +244,9 @@ def describe_syntax_error(
         col += col0 - 1
     line += line0 - 1
     span = Span(path, line, col)
+    token = getattr(err, "token", None)
+    if token is not None and not at_end and str(token):
+        span = Span(path, line, col, line, col + len(str(token).split("\n")[0]))
 
     if isinstance(err, UnexpectedCharacters):
         char = err.char
@@ -272,13 +275,13 @@ def describe_syntax_error(
         entry = _CATALOGUE[code]
         notes = [expected] if expected else []
         if where:
-            notes.append(f"the statement is cut short by '{cut_by}'")
+            notes.append(f"the statement is cut short by '{cut_by}'; it starts at line {line0}")
         return Diagnostic(
             code, Severity.ERROR, entry.message, span, help=entry.help, notes=tuple(notes)
         )
     if at_end:
         message = (
-            f"unexpected '{cut_by}': the statement before it is unfinished"
+            f"unexpected '{cut_by}': the statement before it (from line {line0}) is unfinished"
             if cut_by
             else "unexpected end of file: the last statement is unfinished"
         )
