@@ -64,12 +64,26 @@ def test_an_interrupted_search_resumes_exactly(space, new_store, name, checkpoin
     first = _backend(name, space)
     store = new_store(first)
     with pytest.raises(KeyboardInterrupt):
-        run_search(first, space, Counting(stop_after=7), store, iterations=12, seed=0,
-                   checkpoint_every=checkpoint_every)
+        run_search(
+            first,
+            space,
+            Counting(stop_after=7),
+            store,
+            iterations=12,
+            seed=0,
+            checkpoint_every=checkpoint_every,
+        )
     assert store.count_evaluations() == 7
     again = Counting()
-    run_search(_backend(name, space), space, again, store, iterations=12, seed=0,
-               checkpoint_every=checkpoint_every)
+    run_search(
+        _backend(name, space),
+        space,
+        again,
+        store,
+        iterations=12,
+        seed=0,
+        checkpoint_every=checkpoint_every,
+    )
     assert _rows(store) == _rows(ref)
     assert again.calls == ref.count_evaluations() - 7  # nothing re-simulated
 
@@ -89,8 +103,14 @@ def test_a_stored_result_for_the_same_design_and_seed_is_reused(space, new_store
     store = new_store(backend)
     store.add_evaluation(
         EvaluationRecord(
-            eval_index=1000, iteration=0, design_hash=probe.state.key, rule_names=(),
-            rule_indices=probe.state.rules, reward=0.25, reason="", eval_seed=eval_seed(0, 0),
+            eval_index=1000,
+            iteration=0,
+            design_hash=probe.state.key,
+            rule_names=(),
+            rule_indices=probe.state.rules,
+            reward=0.25,
+            reason="",
+            eval_seed=eval_seed(0, 0),
         )
     )
     calls = Counting()
@@ -104,8 +124,16 @@ def test_replay_that_diverges_from_the_store_is_an_error(space, new_store) -> No
     backend = _backend("random", space)
     store = new_store(backend)
     store.add_evaluation(
-        EvaluationRecord(eval_index=0, iteration=0, design_hash="not-this-design",
-                         rule_names=(), rule_indices=(9,), reward=1.0, reason="", eval_seed=1)
+        EvaluationRecord(
+            eval_index=0,
+            iteration=0,
+            design_hash="not-this-design",
+            rule_names=(),
+            rule_indices=(9,),
+            reward=1.0,
+            reason="",
+            eval_seed=1,
+        )
     )
     with pytest.raises(StoreError, match="replay diverged at evaluation 0"):
         run_search(backend, space, toy_reward, store, iterations=1, seed=0)
@@ -123,8 +151,16 @@ def test_parallel_workers_give_the_same_search_as_serial_batches(space, new_stor
     serial = new_store(serial_backend, batch=2, name="serial.sqlite")
     from rgdsl.search.base import _Serial
 
-    run_search(serial_backend, space, toy_reward, serial, iterations=6, seed=0, workers=2,
-               executor=_Serial())
+    run_search(
+        serial_backend,
+        space,
+        toy_reward,
+        serial,
+        iterations=6,
+        seed=0,
+        workers=2,
+        executor=_Serial(),
+    )
     backend = _backend("ghs", space)
     parallel = new_store(backend, batch=2, name="parallel.sqlite")
     run_search(backend, space, toy_reward, parallel, iterations=6, seed=0, workers=2)

@@ -64,12 +64,28 @@ def test_world_pose_chains_parent_offsets_and_conjugate_joint_rotations() -> Non
 
     def link(index, parent, *, rot=(1.0, 0.0, 0.0, 0.0), offset=1.0, length=2.0):
         return Link(
-            index=index, parent=parent, node=index, edge=None, symbol="l", shape="capsule",
-            length=length, radius=0.05, density=1.0, friction=0.9, color=(0, 0, 0),
-            joint_type="free" if parent < 0 else "hinge", joint_offset=offset,
-            joint_rotation=rot, joint_axis=(0.0, 0.0, 1.0), joint_kp=0.01, joint_kd=0.5,
-            joint_torque=1.0, joint_control="position", joint_limits=None,
-            joint_color=(0, 0, 0), mirrored=False,
+            index=index,
+            parent=parent,
+            node=index,
+            edge=None,
+            symbol="l",
+            shape="capsule",
+            length=length,
+            radius=0.05,
+            density=1.0,
+            friction=0.9,
+            color=(0, 0, 0),
+            joint_type="free" if parent < 0 else "hinge",
+            joint_offset=offset,
+            joint_rotation=rot,
+            joint_axis=(0.0, 0.0, 1.0),
+            joint_kp=0.01,
+            joint_kd=0.5,
+            joint_torque=1.0,
+            joint_control="position",
+            joint_limits=None,
+            joint_color=(0, 0, 0),
+            mirrored=False,
         )
 
     half = np.sqrt(0.5)

@@ -70,7 +70,7 @@ def test_sigkill_mid_search_loses_nothing_and_repeats_nothing(tmp_path: Path, na
                 try:
                     with Store.open(path) as reader:
                         killed_at = reader.count_evaluations()
-                except Exception:  # noqa: BLE001 - the child may still be creating it
+                except Exception:
                     killed_at = 0
                 if killed_at >= 20:
                     break

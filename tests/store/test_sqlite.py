@@ -13,18 +13,29 @@ from rgdsl.store import Checkpoint, EvaluationRecord, SearchMeta, Store, Trainin
 
 def _meta(**changes: object) -> SearchMeta:
     base = dict(
-        grammar_name="standard", grammar_hash="abc", grammar_text="grammar ...",
-        terrain="flat", evaluator_config={"profile": "quick"}, search_config={"max_tries": 1000},
-        backend="mcts", seed=0,
+        grammar_name="standard",
+        grammar_hash="abc",
+        grammar_text="grammar ...",
+        terrain="flat",
+        evaluator_config={"profile": "quick"},
+        search_config={"max_tries": 1000},
+        backend="mcts",
+        seed=0,
     )
     return SearchMeta(**{**base, **changes})
 
 
 def _rec(i: int, reward: float | None = 1.0) -> EvaluationRecord:
     return EvaluationRecord(
-        eval_index=i, iteration=i, design_hash=f"h{i}", rule_names=("a", "b"),
-        rule_indices=(0, 1), reward=reward, reason="" if reward is not None else "invalid",
-        eval_seed=7, info={"epsilon": 0.5},
+        eval_index=i,
+        iteration=i,
+        design_hash=f"h{i}",
+        rule_names=("a", "b"),
+        rule_indices=(0, 1),
+        reward=reward,
+        reason="" if reward is not None else "invalid",
+        eval_seed=7,
+        info={"epsilon": 0.5},
     )
 
 
@@ -56,7 +67,7 @@ def test_the_store_is_in_wal_mode_with_full_sync(tmp_path: Path) -> None:
 
 def test_resuming_a_different_search_lists_every_difference(tmp_path: Path) -> None:
     Store.create(tmp_path / "r.sqlite", _meta()).close()
-    with pytest.raises(StoreError, match="terrain: store has \"flat\".*seed: store has 0"):
+    with pytest.raises(StoreError, match=r'terrain: store has "flat".*seed: store has 0'):
         Store.open_or_create(tmp_path / "r.sqlite", _meta(terrain="ridged", seed=3))
 
 

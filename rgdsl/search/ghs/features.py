@@ -39,28 +39,30 @@ CONTROL_MODES = ("position", "velocity")
 FEATURE_BASE_WIDTH = 34
 
 
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of quaternions (w, x, y, z)."""
+Quat = tuple[float, float, float, float]
+Vec3 = tuple[float, float, float]
+
+
+def quat_mul(a: Sequence[float], b: Sequence[float]) -> Quat:
+    """Hamilton product of quaternions (w, x, y, z); plain floats (this runs per link)."""
     aw, ax, ay, az = a
     bw, bx, by, bz = b
-    return np.array(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ]
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
     )
 
 
-def quat_conj(q: np.ndarray) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
+def quat_conj(q: Sequence[float]) -> Quat:
+    return (q[0], -q[1], -q[2], -q[3])
 
 
-def quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+def quat_rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
     """Rotate vector ``v`` by unit quaternion ``q``."""
-    p = np.array([0.0, *v])
-    return quat_mul(quat_mul(q, p), quat_conj(q))[1:]
+    _w, x, y, z = quat_mul(quat_mul(q, (0.0, v[0], v[1], v[2])), quat_conj(q))
+    return (x, y, z)
 
 
 def _one_hot(value: str, choices: Sequence[str], what: str) -> list[float]:
@@ -87,37 +89,44 @@ def robot_features(robot: Any, labels: Sequence[str]) -> tuple[np.ndarray, np.nd
     """
     links = robot.links
     n = len(links)
-    x = np.zeros((n, FEATURE_BASE_WIDTH + len(labels)))
+    label_index = {lab: i for i, lab in enumerate(labels)}
+    rows: list[list[float]] = []
     adj = np.zeros((n, n))
-    pos = np.zeros((n, 3))
-    rot = np.tile(np.array([1.0, 0.0, 0.0, 0.0]), (n, 1))
+    pos: list[Vec3] = []
+    rot: list[Quat] = []
     for i, link in enumerate(links):
-        joint_rot = np.asarray(link.joint_rotation, dtype=float)
+        joint_rot = tuple(float(c) for c in link.joint_rotation)
         if link.parent >= 0:
-            parent = links[link.parent]
-            offset = np.array([parent.length * link.joint_offset, 0.0, 0.0])
-            pos[i] = pos[link.parent] + quat_rotate(rot[link.parent], offset)
-            rot[i] = quat_mul(rot[link.parent], quat_conj(joint_rot))
-            adj[i, link.parent] = adj[link.parent, i] = 1.0
-        axis = np.asarray(link.joint_axis, dtype=float)
-        label = link.label if link.label in labels else ""
-        x[i] = [
-            *_one_hot(link.joint_type, JOINT_TYPES, "joint type"),
-            link.joint_offset,
-            *joint_rot,
-            *axis,
-            *_one_hot(link.shape, SHAPES, "shape"),
-            link.length,
-            link.radius,
-            link.density,
-            link.friction,
-            link.joint_kp,
-            link.joint_kd,
-            link.joint_torque,
-            *_one_hot(link.joint_control, CONTROL_MODES, "control mode"),
-            *pos[i],
-            *rot[i],
-            *quat_rotate(rot[i], axis),
-            *_one_hot(label, tuple(labels), "label"),
-        ]
-    return x, adj
+            p = link.parent
+            shift = quat_rotate(rot[p], (links[p].length * link.joint_offset, 0.0, 0.0))
+            pos.append((pos[p][0] + shift[0], pos[p][1] + shift[1], pos[p][2] + shift[2]))
+            rot.append(quat_mul(rot[p], quat_conj(joint_rot)))
+            adj[i, p] = adj[p, i] = 1.0
+        else:
+            pos.append((0.0, 0.0, 0.0))
+            rot.append((1.0, 0.0, 0.0, 0.0))
+        axis = tuple(float(c) for c in link.joint_axis)
+        label = [0.0] * len(labels)
+        label[label_index.get(link.label, label_index.get("", 0))] = 1.0
+        rows.append(
+            [
+                *_one_hot(link.joint_type, JOINT_TYPES, "joint type"),
+                link.joint_offset,
+                *joint_rot,
+                *axis,
+                *_one_hot(link.shape, SHAPES, "shape"),
+                link.length,
+                link.radius,
+                link.density,
+                link.friction,
+                link.joint_kp,
+                link.joint_kd,
+                link.joint_torque,
+                *_one_hot(link.joint_control, CONTROL_MODES, "control mode"),
+                *pos[i],
+                *rot[i],
+                *quat_rotate(rot[i], axis),
+                *label,
+            ]
+        )
+    return np.array(rows, dtype=float).reshape(n, FEATURE_BASE_WIDTH + len(labels)), adj

@@ -1,0 +1,369 @@
+"""``rgc search``: search a grammar's design space for the best robot on a terrain.
+
+Every evaluation is committed to a results store (``--store``, SQLite) the moment it finishes,
+and the backend is checkpointed there, so Ctrl-C (or a crash, or SIGKILL) loses nothing:
+running the same command again resumes where it stopped, without repeating an evaluation.
+The evaluator is :func:`rgdsl.exec.evaluate` with the chosen MPPI profile; ``-j N`` runs N
+evaluations at once in worker processes (each with ``cores // N`` MuJoCo threads).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass, field, fields
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import click
+
+from rgdsl.diag import ConfigError
+
+DEFAULT_ALGOS = ("ghs", "mcts", "random")
+
+
+@dataclass(frozen=True)
+class SimEvaluator:
+    """``evaluate(state, seed) -> Outcome`` over :func:`rgdsl.exec.evaluate` (picklable)."""
+
+    terrain: str
+    profile: str
+    overrides: dict[str, str] = field(default_factory=dict)
+    nthread: int | None = None
+
+    def __call__(self, state: Any, seed: int) -> Any:
+        from rgdsl.exec import evaluate
+        from rgdsl.search import Outcome
+
+        result = evaluate(
+            state.graph,
+            terrain=self.terrain,
+            profile=self.profile,
+            overrides=self.overrides,
+            seed=seed,
+            nthread=self.nthread,
+        )
+        if not result.valid or result.reward is None:
+            return Outcome(None, result.reason or "invalid")
+        return Outcome(float(result.reward), "")
+
+    def identity(self) -> dict[str, Any]:
+        """What must match for stored results to be reused (threads do not change results)."""
+        from rgdsl.exec.evaluate import resolve_config
+        from rgdsl.terrain import load_terrain
+
+        terrain = load_terrain(self.terrain)
+        config = resolve_config(self.profile, self.overrides, terrain=terrain).to_dict()
+        config.pop("seed", None)
+        config.pop("nthread", None)
+        return {
+            "evaluator": "rgdsl.exec.evaluate",
+            "profile": self.profile,
+            "overrides": self.overrides,
+            "terrain_hash": _terrain_hash(self.terrain),
+            "mppi": config,
+        }
+
+
+def _terrain_hash(terrain: str) -> str:
+    from rgdsl.resources import resolve
+
+    try:
+        return hashlib.sha256(resolve("terrains", terrain).read_bytes()).hexdigest()
+    except (ConfigError, OSError):
+        return ""
+
+
+def parse_options(values: tuple[str, ...], config_type: type) -> dict[str, Any]:
+    """``--option KEY=VALUE`` pairs as typed values for the backend's Config dataclass."""
+    kinds = {f.name: f.type for f in fields(config_type)}
+    out: dict[str, Any] = {}
+    for item in values:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or key not in kinds:
+            raise ConfigError(
+                f"--option {item!r}: expected KEY=VALUE with KEY one of {', '.join(kinds)}."
+            )
+        kind = str(kinds[key])
+        try:
+            out[key] = {"int": int, "float": float, "str": str}.get(kind, json.loads)(text)
+        except ValueError:
+            raise ConfigError(f"--option {item!r}: {text!r} is not a valid {kind}.") from None
+    return out
+
+
+def _grammar(spec: str) -> Any:
+    if spec.endswith(".dot"):
+        from rgdsl.lang.dot_import import load_dot
+
+        return load_dot(spec)
+    from rgdsl.lang import load_grammar
+
+    return load_grammar(spec)
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("rgdsl")
+    except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
+        return ""
+
+
+@click.command("search")
+@click.argument("grammar")
+@click.option("--terrain", default="flat", show_default=True, help="Terrain name or file.")
+@click.option(
+    "--algo",
+    type=click.Choice(DEFAULT_ALGOS),
+    default="ghs",
+    show_default=True,
+    help="Search backend (any installed rgdsl.search_backends name also works via --backend).",
+)
+@click.option("--backend", "backend_name", default=None, help="A plug-in backend by name.")
+@click.option("-n", "--iterations", type=click.IntRange(min=1), required=True)
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option(
+    "-j",
+    "--jobs",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Evaluations run in parallel (worker processes).",
+)
+@click.option(
+    "--profile",
+    type=click.Choice(["paper", "quick", "tiny"]),
+    default="paper",
+    show_default=True,
+    help="MPPI profile of every evaluation.",
+)
+@click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="FIELD=VALUE",
+    help="Override an MPPI field (as rgc eval).",
+)
+@click.option(
+    "--option",
+    "options",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="Set a backend hyperparameter (e.g. max_tries=100).",
+)
+@click.option(
+    "--depth",
+    type=click.IntRange(min=1),
+    default=40,
+    show_default=True,
+    help="At most this many rules per design (the original's -d).",
+)
+@click.option(
+    "--store",
+    "store_path",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Results store; resumed when it exists.",
+)
+@click.option(
+    "--checkpoint-every",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Checkpoint the backend every K batches (default: per backend).",
+)
+@click.option(
+    "--executor",
+    type=click.Choice(["process", "ray"]),
+    default="process",
+    show_default=True,
+    help="Where parallel evaluations run.",
+)
+def search(
+    grammar: str,
+    terrain: str,
+    algo: str,
+    backend_name: str | None,
+    iterations: int,
+    seed: int,
+    jobs: int,
+    profile: str,
+    sets: tuple[str, ...],
+    options: tuple[str, ...],
+    depth: int,
+    store_path: Path | None,
+    checkpoint_every: int | None,
+    executor: str,
+) -> None:
+    """Search GRAMMAR's designs for the best robot on --terrain."""
+    from rgdsl.search import GrammarSpace, get_backend, run_search
+    from rgdsl.store import SearchMeta, Store
+
+    name = backend_name or algo
+    cls = get_backend(name)
+    values = parse_options(options, cls.Config)
+    if name == "ghs":
+        values.setdefault("num_iterations", iterations)  # the ε schedule spans this run
+    config = cls.config_from_dict(values)
+    g = _grammar(grammar)
+    space = GrammarSpace(g, max_depth=depth)
+    overrides = _parse_sets(sets)
+    cores = os.cpu_count() or 1
+    evaluator = SimEvaluator(terrain, profile, overrides, nthread=max(1, cores // jobs))
+    backend = cls(space, config, seed=seed)
+    meta = SearchMeta(
+        grammar_name=g.name,
+        grammar_hash=g.content_hash,
+        grammar_text=g.source_text or "",
+        terrain=terrain,
+        evaluator_config=evaluator.identity(),
+        search_config={**backend.config_dict(), "max_depth": depth},
+        backend=name,
+        seed=seed,
+        batch=jobs,
+        rgdsl_version=_version(),
+    )
+    if store_path is None:
+        stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+        store_path = Path(f"search-{name}-{stamp}.sqlite")
+    store, resumed = Store.open_or_create(store_path, meta)
+    err = click.get_text_stream("stderr")
+    verb = "resuming" if resumed else "starting"
+    click.echo(
+        f"{verb} {name} search of {g.name!r} on {terrain!r}; results in {store_path}", err=True
+    )
+    pool = _executor(executor, jobs)
+    try:
+        with store, _Display(iterations) as display:
+            summary = run_search(
+                backend,
+                space,
+                evaluator,
+                store,
+                iterations=iterations,
+                seed=seed,
+                progress=display.update,
+                workers=jobs,
+                checkpoint_every=checkpoint_every or cls.default_checkpoint_every,
+                executor=pool,
+            )
+    except KeyboardInterrupt:
+        click.echo(
+            f"\ninterrupted: every finished evaluation is saved in {store_path}. Resume with the "
+            f"same command and --store {store_path}.",
+            err=True,
+        )
+        sys.exit(130)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+    best = "none valid" if summary.best_reward is None else f"{summary.best_reward:.4f}"
+    click.echo(
+        f"{summary.iterations_done} iterations, {summary.evaluations} evaluations "
+        f"({summary.simulated} simulated now); best reward {best}",
+    )
+    if summary.best_rules is not None:
+        click.echo("best design: " + ", ".join(g.rule_names[i] for i in summary.best_rules))
+    if summary.exhausted:
+        click.echo("the design space is exhausted (no valid design left to propose)", file=err)
+    click.echo(f"results: {store_path}  (rgc best {store_path}; rgc plot {store_path})")
+
+
+def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in values:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--set {item!r} is not of the form FIELD=VALUE.")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _executor(kind: str, jobs: int) -> Any:
+    """None (run_search's default: serial or a process pool) or a Ray-backed executor."""
+    if kind == "process":
+        return None
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise ConfigError(
+            "--executor ray needs Ray, which is not installed. Install it with "
+            "`pip install 'rgdsl[ray]'`, or use the default --executor process."
+        ) from None
+    return _RayExecutor(jobs)  # pragma: no cover - Ray is an optional extra
+
+
+def _call(fn: Any, *args: Any) -> Any:  # pragma: no cover - runs in a Ray worker
+    return fn(*args)
+
+
+class _RayExecutor:  # pragma: no cover - exercised only where Ray is installed
+    """A minimal ``concurrent.futures``-style executor over Ray tasks (``ObjectRef.future()``)."""
+
+    def __init__(self, jobs: int) -> None:
+        import ray
+
+        if not ray.is_initialized():
+            ray.init(num_cpus=jobs, include_dashboard=False)
+        self._remote = ray.remote(num_cpus=1)(_call)
+
+    def submit(self, fn: Any, /, *args: Any) -> Any:
+        return self._remote.remote(fn, *args).future()
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        pass
+
+
+class _Display:
+    """A live one-line rich display: iteration, evaluations/hour, best reward, ε, ETA."""
+
+    def __init__(self, iterations: int) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self._progress = Progress(
+            TextColumn("iter {task.completed}/{task.total}"),
+            BarColumn(),
+            TextColumn("{task.fields[rate]}  best {task.fields[best]}  {task.fields[extra]}"),
+            TextColumn("ETA {task.fields[eta]}"),
+            TimeElapsedColumn(),
+            console=Console(stderr=True),
+            transient=False,
+        )
+        self._task = self._progress.add_task(
+            "search", total=iterations, rate="", best="-", extra="", eta="-"
+        )
+        self._first: tuple[int, float] | None = None
+
+    def __enter__(self) -> _Display:
+        self._progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._progress.stop()
+
+    def update(self, p: Any) -> None:
+        if self._first is None:
+            self._first = (p.iterations_done, p.elapsed)
+        hours = max(p.elapsed, 1e-9) / 3600
+        rate = p.simulated / hours if p.simulated else 0.0
+        done_here = p.iterations_done - self._first[0]
+        remaining = max(p.iterations - p.iterations_done, 0)
+        per_iter = (p.elapsed - self._first[1]) / done_here if done_here > 0 else 0.0
+        eta = time.strftime("%H:%M:%S", time.gmtime(per_iter * remaining)) if per_iter else "-"
+        extra = f"ε {p.metrics['epsilon']:.3f}" if "epsilon" in p.metrics else ""
+        best = "-" if p.best_reward is None else f"{p.best_reward:.3f}"
+        self._progress.update(
+            self._task,
+            completed=p.iterations_done,
+            rate=f"{rate:,.0f} evals/h",
+            best=best,
+            extra=extra,
+            eta=eta,
+        )
