@@ -1,7 +1,9 @@
 """Text → syntax tree (:mod:`rgdsl.lang.ast`), reporting every independent syntax error.
 
 The grammar (``rg.lark``, package data) is LALR(1) with lark's contextual lexer, so a whole
-file parses in one pass and the parser object is built once per process (:func:`get_parser`).
+file parses in one pass and the parser object is built once per process (:func:`get_parser`,
+with lark's on-disk table cache). The syntax tree is built while parsing (lark's tree-less
+mode, an embedded transformer); each node's span is computed from its tokens.
 
 Error recovery
 --------------
@@ -62,8 +64,11 @@ def get_parser() -> Lark:
 def _ast_parser() -> tuple[Lark, _ToAst]:
     """A twin parser that builds the syntax tree directly while parsing (no lark tree)."""
     transformer = _ToAst("<string>")
+    # lark cannot pass rule positions to an embedded transformer; _ToAst derives every span
+    # from its tokens instead, so position propagation would only cost time (~40%).
+    options = {**PARSER_OPTIONS, "propagate_positions": False}
     parser = Lark.open_from_package(
-        "rgdsl.lang", "rg.lark", transformer=transformer, cache=True, **PARSER_OPTIONS
+        "rgdsl.lang", "rg.lark", transformer=transformer, cache=True, **options
     )
     return parser, transformer
 
