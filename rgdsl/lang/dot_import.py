@@ -29,6 +29,9 @@ Mapping (the conventions the ``.rg`` compiler shares)
   ``control_mode`` becomes ``control``, ``limits="lo hi"`` (degrees) becomes radians with the
   default ``(0, 0)`` mapped to ``None`` (unlimited). ``scale`` is accepted and dropped, as the
   original never applies it (a warning when it is not 1).
+- Edge ``id``s become edge names: an id on both sides makes a preserved edge; an L id without
+  an R partner stays on the pattern edge (its host edges are deleted); an R id without an L
+  partner is dropped, since a ``.rg`` right-hand name always means "preserve" (RG166).
 - LHS nodes are the nodes of ``L`` in the digraph's node order (first appearance); RHS nodes
   are listed canonically: kept nodes (in both ``L`` and ``R``) first, in LHS order, then
   created nodes in node order. Edges keep statement order.
@@ -71,6 +74,7 @@ RG164   error     no start symbol can be found (or the given one is not a node l
 RG165   error     a label clashes with another symbol (``link``/``joint``, or an edge
                   label that is also a node label)
 RG166   warning   an edge ``id`` in ``L`` (or ``R``) has no partner on the other side
+RG167   error     subgraph ``L`` is empty (the rule would match nothing)
 ======  ========  =================================================================
 
 Unknown keys are a warning, not an error, because the original accepts (and ignores) them and
@@ -839,6 +843,14 @@ class _Builder:
 
         nodes = list(g.nodes.values())
         lhs = [n for n in nodes if "L" in n.subgraphs]
+        if not lhs:
+            self.error(
+                "RG167",
+                f"rule {name!r}: subgraph L is empty, so the rule has nothing to match",
+                g.subgraphs["L"],
+                'put at least one node in L, e.g. `body [require_label="body"]`',
+            )
+            return None
         lhs_index = {n.name: i for i, n in enumerate(lhs)}
         kept = [n for n in lhs if "R" in n.subgraphs]
         created = [n for n in nodes if "R" in n.subgraphs and "L" not in n.subgraphs]
@@ -908,7 +920,7 @@ class _Builder:
             for e in edges:
                 eid = _get(e.attrs, "id", "")
                 if eid and eid not in other:
-                    effect = "deleted" if side == "L" else "created, not preserved"
+                    effect = "deleted" if side == "L" else "created (the id is dropped)"
                     self.warn(
                         "RG166",
                         f"rule {name!r}: edge id {eid!r} in {side} has no partner in "
@@ -932,6 +944,7 @@ class _Builder:
                 edge_label: EdgeLabel | None = None
             else:
                 edge_label = self.edge_label(e, name)
+                eid = None  # an unpaired R id names nothing (RG166 above): a plain created edge
             rhs_edges.append(
                 RhsEdge(rhs_index[e.tail], rhs_index[e.head], edge_label, eid, span=e.span)
             )

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
@@ -392,6 +394,21 @@ def test_unpaired_edge_id_warns_that_the_edge_is_not_preserved():
     assert [(d.code, d.severity) for d in diags] == [("RG166", Severity.WARNING)]
 
 
+def test_unpaired_r_edge_id_is_dropped_so_the_edge_is_plainly_created():
+    grammar, diags = import_dot(
+        'digraph r { subgraph L { t [require_label="t"] } '
+        'subgraph R { t [label="t"]; n [label="t"]; t -> n [id="new"] } }'
+    )
+    assert [d.code for d in diags] == ["RG166"]
+    edge = grammar.rules[0].rhs_edges[0]
+    assert (edge.name, edge.label) == (None, EdgeLabel(None))
+
+
+def test_empty_l_is_an_error():
+    _, errors = errors_of(SEED + 'digraph r { subgraph L { } subgraph R { n [label="t"] } }')
+    assert [(d.code, d.span.line) for d in errors] == [("RG167", 2)]
+
+
 def test_default_name_is_the_stem_made_an_identifier(tmp_path):
     path = tmp_path / "my-robots.dot"
     path.write_text(SEED)
@@ -508,3 +525,19 @@ def test_cli_reports_located_errors_and_exits_1():
     result = run_cli(str(CASES / "bad_joint_type.dot"))
     assert result.exit_code == 1
     assert "bad_joint_type.dot:3:38: error[RG160]:" in result.stderr
+
+
+DOT_PIECES = [
+    "digraph", "subgraph", "strict", "graph", "node", "edge", "L", "R", "a", "b", "{", "}",
+    "[", "]", ";", ",", "=", "->", "--", '"x"', "0.5", "-1", "label", "require_label",
+    "shape", "capsule", "type", "hinge", "id", "axis_angle", '"0 1 0 90"', "/*", "*/", "//",
+    "#", "\n", " ", ":", '"', "mirror", "true",
+]  # fmt: skip
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.sampled_from(DOT_PIECES), max_size=60).map(" ".join))
+def test_any_text_gives_a_grammar_or_diagnostics_never_a_crash(text):
+    grammar, diags = import_dot(text, path="fuzz.dot")
+    assert (grammar is None) == any(d.is_error for d in diags)
+    assert all(d.span is None or d.span.line >= 1 for d in diags)
