@@ -21,7 +21,7 @@ from rgdsl.derive.rule import (
 )
 from rgdsl.diag import Span
 from rgdsl.lang import ast
-from rgdsl.lang.values import LINK_ATTRS, convert
+from rgdsl.lang.values import LINK_ATTRS, convert, did_you_mean
 
 if TYPE_CHECKING:
     from rgdsl.lang.lower import _Lowering
@@ -295,8 +295,6 @@ def lower_refine(env: _Lowering, item: ast.RuleRefine) -> Rule | None:
             env.pattern_symbol(item.source, "node")  # reports RG215
         else:
             choices = list(env.symbols)
-            from rgdsl.lang.values import did_you_mean
-
             env.error(
                 "RG201",
                 f"unknown symbol '{source}'",
