@@ -93,3 +93,8 @@ def test_a_file_with_errors_is_not_formatted() -> None:
     with pytest.raises(GrammarError) as info:
         format_source("rg 1\ngrammar g\nstart s\nrule r: s => t\n")
     assert any(d.code == "RG201" for d in info.value.diagnostics)
+
+
+def test_windows_line_endings_are_normalised() -> None:
+    text = SHIPPED[0].read_text()
+    assert format_source(text.replace("\n", "\r\n")) == format_source(text)

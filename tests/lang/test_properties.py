@@ -86,3 +86,18 @@ def test_truncated_grammar_never_crashes(text: str, cut: int) -> None:
 @given(st.text(alphabet="rgulenodk{}[]:,->=# \n0123456789.", max_size=200))
 def test_token_soup_never_crashes(text: str) -> None:
     assert_well_formed(*compile_source(text, path="soup.rg"))
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated())
+def test_any_compiling_mutant_formats_safely(text: str) -> None:
+    from rgdsl.lang.fmt import FormatterError, format_text
+
+    grammar, _ = compile_source(text, path="mutant.rg")
+    if grammar is None:
+        return
+    try:
+        out = format_text(text, path="mutant.rg")
+    except FormatterError as err:  # the formatter's own safety net tripped: a bug
+        raise AssertionError(str(err)) from err
+    assert compile_source(out)[0].content_hash == grammar.content_hash
