@@ -1,4 +1,4 @@
-"""Property: any compiled grammar the printer accepts compiles back from its text unchanged."""
+"""Properties: printed grammars (random compiled ones, random DOT imports) compile back equal."""
 
 from __future__ import annotations
 
@@ -142,4 +142,66 @@ def test_printed_grammar_compiles_back_equal(grammar):
     errors = [str(d) for d in diagnostics if d.is_error]
     assert again is not None, "\n".join(errors) + "\n\n" + text
     assert again.rules == grammar.rules, text
+    assert again.content_hash == grammar.content_hash
+
+
+# --- DOT files built from random statements -------------------------------------------------
+
+_NAMES = st.sampled_from(["a", "b", "c", "d"])
+_NODE_ATTRS = st.sampled_from(
+    ['label="x"', 'label="y"', "shape=capsule", "shape=cylinder", "length=0.3", "radius=0.02",
+     'color="0 1 0"', "base=yes", "density=2", "friction=0.1"]
+)  # fmt: skip
+_EDGE_ATTRS = st.sampled_from(
+    ['label="e"', "type=hinge", "type=fixed", "type=none", "type=free", 'id="p"', 'id="q"',
+     "mirror=true", 'axis_angle="0 1 0 45"', 'joint_axis="1 0 0"', 'limits="-10 10"',
+     'color="0 1 0"', "control_mode=velocity", "kp=0.3", "offset=0.25", "torque=3"]
+)  # fmt: skip
+
+
+def _attr_list(items: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
+    return st.lists(items, max_size=3).map(lambda xs: f" [{', '.join(xs)}]" if xs else "")
+
+
+_R_STATEMENT = st.one_of(
+    st.tuples(_NAMES, _attr_list(_NODE_ATTRS)).map("".join),
+    st.tuples(_NAMES, _NAMES, _attr_list(_EDGE_ATTRS)).map(lambda t: f"{t[0]} -> {t[1]}{t[2]}"),
+)
+_L_STATEMENT = st.one_of(
+    st.tuples(_NAMES, st.sampled_from(["x", "y"])).map(
+        lambda t: f'{t[0]} [require_label="{t[1]}"]'
+    ),
+    st.tuples(_NAMES, _NAMES, st.sampled_from(["", ' [require_label="e"]', ' [id="p"]'])).map(
+        lambda t: f"{t[0]} -> {t[1]}{t[2]}"
+    ),
+)
+_DIGRAPH = st.tuples(
+    st.lists(_L_STATEMENT, min_size=1, max_size=3).map("; ".join),
+    st.lists(_R_STATEMENT, max_size=5).map("; ".join),
+)
+_SEED = 'digraph seed { subgraph L { s [require_label="x"] } subgraph R { s [label="y"] } }\n'
+_DOT_FILES = st.lists(_DIGRAPH, min_size=1, max_size=3).map(
+    lambda graphs: (
+        _SEED
+        + "\n".join(
+            f"digraph r{i} {{ subgraph L {{ {lhs} }} subgraph R {{ {rhs} }} }}"
+            for i, (lhs, rhs) in enumerate(graphs)
+        )
+    )
+)
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_DOT_FILES)
+def test_imported_dot_prints_and_compiles_back_equal(text):
+    from rgdsl.lang.dot_import import import_dot
+
+    grammar, diagnostics = import_dot(text, path="random.dot")
+    assert (grammar is None) == any(d.is_error for d in diagnostics)
+    if grammar is None:
+        return
+    source = grammar_to_rg(grammar)
+    again, diagnostics = lang.compile_source(source, path="random.rg")
+    assert again is not None, "\n".join(str(d) for d in diagnostics) + "\n\n" + source
+    assert again == grammar, source
     assert again.content_hash == grammar.content_hash
