@@ -708,8 +708,9 @@ class _Builder:
 
     def __init__(self, diags: list[Diagnostic]) -> None:
         self.diags = diags
-        self.node_symbols: dict[str, None] = {}
-        self.edge_symbols: dict[str, None] = {}
+        # label -> where it is first written (the symbol's span)
+        self.node_symbols: dict[str, Span] = {}
+        self.edge_symbols: dict[str, Span] = {}
 
     def error(self, code: str, message: str, span: Span | None, help: str | None = None) -> None:
         self.diags.append(_diag(code, message, span, help))
@@ -761,13 +762,13 @@ class _Builder:
             for key in keys:
                 value = _get(node.attrs, key, "")
                 if value:
-                    self.node_symbols.setdefault(value, None)
+                    self.node_symbols.setdefault(value, node.attrs[key].span)
         for edge in g.edges:
             terminal = _get(edge.attrs, "type", "none") != "none"
             for key in ("require_label",) if terminal else ("require_label", "label"):
                 value = _get(edge.attrs, key, "")
                 if value:
-                    self.edge_symbols.setdefault(value, None)
+                    self.edge_symbols.setdefault(value, edge.attrs[key].span)
 
     def build_rule(self, g: _Digraph) -> Rule | None:
         name = g.name
@@ -1024,19 +1025,19 @@ def import_dot(
         return None, diags
 
     clashes = [
-        (label, kind)
+        (label, kind, span)
         for kind, labels in (("node", builder.node_symbols), ("edge", builder.edge_symbols))
-        for label in labels
+        for label, span in labels.items()
         if label in (LINK_SYMBOL, JOINT_SYMBOL)
         or (kind == "edge" and label in builder.node_symbols)
     ]
-    for label, kind in clashes:
+    for label, kind, span in clashes:
         builder.error(
             "RG165",
             f"{kind} label {label!r} clashes with "
             + ("a terminal symbol" if label in (LINK_SYMBOL, JOINT_SYMBOL) else "a node label")
             + " of the same name; a symbol has one meaning",
-            None,
+            span,
             "rename the label in every rule that uses it",
         )
     if clashes:
@@ -1062,8 +1063,8 @@ def import_dot(
         return None, diags
 
     symbols = (
-        *(Symbol(s, "node", False) for s in sorted(builder.node_symbols)),
-        *(Symbol(s, "edge", False) for s in sorted(builder.edge_symbols)),
+        *(Symbol(s, "node", False, builder.node_symbols[s]) for s in sorted(builder.node_symbols)),
+        *(Symbol(s, "edge", False, builder.edge_symbols[s]) for s in sorted(builder.edge_symbols)),
         Symbol(LINK_SYMBOL, "node", True),
         Symbol(JOINT_SYMBOL, "edge", True),
     )

@@ -449,7 +449,7 @@ def test_label_clashing_with_a_terminal_symbol_is_an_error():
     _, errors = errors_of(
         'digraph r { subgraph L { a [require_label="a"] } subgraph R { a [label="link"] } }'
     )
-    assert [d.code for d in errors] == ["RG165"]
+    assert [(d.code, d.span.column) for d in errors] == [("RG165", 66)]
 
 
 def test_label_of_a_terminal_link_is_dropped_with_a_warning_and_declares_no_symbol():
