@@ -229,14 +229,27 @@ class _Printer:
             short = rule.name[5:] if rule.name.startswith("make_") else rule.name
             refinement = _refinement(rule) is not None
             links = {n.label.link for n in rule.rhs_nodes if n.label and n.label.link}
+            # created nodes sharing one type (limb_mount_l, limb_mount_r) share a name too
+            created: dict[_TypeKey, list[str]] = {}
+            for node in rule.rhs_nodes:
+                if node.label and node.label.link and node.lhs_index is None:
+                    if self._is_free(node.name):
+                        created.setdefault(self._key("link", node.label), []).append(node.name)
+            into: dict[_TypeKey, list[str]] = {}
+            for edge in rule.rhs_edges:
+                dst = rule.rhs_nodes[edge.target]
+                if edge.label and edge.label.joint and edge.label.symbol is not None:
+                    if dst.lhs_index is None and self._is_free(dst.name):
+                        into.setdefault(self._key("joint", edge.label), []).append(dst.name)
             for node in rule.rhs_nodes:
                 label = node.label
                 if label is None or label.link is None:
                     continue
+                key = self._key("link", label)
                 if refinement:
                     fallback = short
                 elif node.lhs_index is None and self._is_free(node.name):
-                    fallback = node.name
+                    fallback = _shared_name(created[key])
                 elif len(links) == 1:  # the rule makes one kind of link: name it after the rule
                     fallback = short
                 else:
@@ -250,7 +263,7 @@ class _Printer:
                 if refinement:
                     fallback = short
                 elif dst.lhs_index is None and self._is_free(dst.name):
-                    fallback = f"{dst.name}_joint"
+                    fallback = f"{_shared_name(into[self._key('joint', elabel)])}_joint"
                 else:
                     fallback = f"{short}_joint"
                 self._add_type(self._key("joint", elabel), fallback, f"{short}_joint")
@@ -382,6 +395,19 @@ class _Printer:
             *_block("rhs", rhs),
             "}",
         ]
+
+
+def _shared_name(names: list[str]) -> str:
+    """One name for several: their common prefix without a trailing ``_`` if it is a word.
+
+    ``["limb_mount_l", "limb_mount_r"]`` gives ``limb_mount``; unrelated names give the first.
+    """
+    if len(set(names)) == 1:
+        return names[0]
+    first, last = min(names), max(names)  # the common prefix of all is that of these two
+    n = next((i for i, (a, b) in enumerate(zip(first, last, strict=False)) if a != b), len(first))
+    prefix = first[:n].rstrip("_")
+    return prefix if len(prefix) >= 2 and _IDENT.match(prefix) else names[0]
 
 
 def _clean_ident(name: str) -> str:

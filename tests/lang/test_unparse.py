@@ -206,6 +206,23 @@ def test_type_whose_first_name_is_taken_is_named_after_a_later_use():
     assert "rule make_stub: seed => stub" in text
 
 
+def test_created_nodes_sharing_a_type_give_it_their_common_name():
+    rule = Rule(
+        "make_pair",
+        (PatternNode("seed", "seed"),),
+        (),
+        (
+            RhsNode("seed", 0),
+            RhsNode("arm_l", None, NodeLabel("link", CAPSULE)),
+            RhsNode("arm_r", None, NodeLabel("link", CAPSULE)),
+        ),
+        (RhsEdge(0, 1, EdgeLabel(None)), RhsEdge(0, 2, EdgeLabel(None))),
+    )
+    text = grammar_to_rg(grammar_of(rule))
+    assert "link arm {" in text
+    assert "arm_l: arm\n" in text and "arm_r: arm\n" in text
+
+
 def test_rule_indices_annotate_every_rule():
     grammar = grammar_of(
         grow_rule(RhsEdge(0, 1, EdgeLabel(None))), node_rule("make_leaf", NodeLabel("limb"))
