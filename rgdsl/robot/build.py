@@ -33,7 +33,7 @@ from rgdsl.robot.model import Link, Robot
 
 __all__ = ["MAX_LINKS", "build_robot", "find_root"]
 
-#: Unfolding more links than this means the graph has a cycle or an absurd fan-out.
+#: Unfolding more links than this means an absurd fan-out of parallel paths.
 MAX_LINKS = 100_000
 
 _DEFAULT_LINK = LinkAttrs()
@@ -58,6 +58,26 @@ def find_root(G: nx.MultiDiGraph) -> int:
             break
         root = first_in[root]
     return root
+
+
+def _has_cycle_from(G: nx.MultiDiGraph, root: int) -> bool:
+    """True if a directed cycle is reachable from ``root`` (iterative three-colour DFS)."""
+    state: dict[int, int] = {root: 1}  # 1 = on the current path, 2 = finished
+    stack = [(root, iter(G._succ[root]))]
+    while stack:
+        v, children = stack[-1]
+        for c in children:
+            mark = state.get(c)
+            if mark == 1:
+                return True
+            if mark is None:
+                state[c] = 1
+                stack.append((c, iter(G._succ[c])))
+                break
+        else:
+            state[v] = 2
+            stack.pop()
+    return False
 
 
 def _joint(label: EdgeLabel | None, mirror: bool) -> dict:
@@ -133,9 +153,15 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
     Raises
     ------
     DeriveError
-        The graph is empty, or unfolds into more than :data:`MAX_LINKS` links (a cycle).
+        The graph is empty, has a cycle reachable from its root, or unfolds into more than
+        :data:`MAX_LINKS` links.
     """
     root = find_root(G)
+    if _has_cycle_from(G, root):
+        raise DeriveError(
+            f"the design graph has a directed cycle reachable from its root (node {root}); a "
+            f"robot is a tree, so this graph has no robot"
+        )
     out_edges: dict[int, list[tuple[int, int, EdgeLabel]]] = {}
     for u, v, k, label in ordered_edges(G):
         out_edges.setdefault(u, []).append((v, k, label))
@@ -147,8 +173,8 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
         index = len(links)
         if index >= MAX_LINKS:
             raise DeriveError(
-                f"the design graph unfolds into more than {MAX_LINKS} links; it has a cycle "
-                f"reachable from its root (node {root}), which no robot can have"
+                f"the design graph unfolds into more than {MAX_LINKS} links (too many parallel "
+                f"paths); no simulator could handle such a robot"
             )
         links.append(
             Link(

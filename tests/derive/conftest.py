@@ -9,21 +9,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from fixtures import standard_grammar, toy_grammar
+from derive_fixtures import compiled_standard, standard_grammar, toy_grammar
 
 from rgdsl.derive.grammar import Grammar
-
-#: The FrozenLake README sequence of original-semantics §1.11.
-FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
-
-
-def compiled_standard() -> Grammar:
-    """``load_grammar("standard")``, or skip while the ``.rg`` compiler is not there yet."""
-    lang = pytest.importorskip("rgdsl.lang")
-    load = getattr(lang, "load_grammar", None)
-    if load is None:
-        pytest.skip("rgdsl.lang.load_grammar is not available yet")
-    return load("standard")
 
 
 @pytest.fixture

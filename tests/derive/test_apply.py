@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from fixtures import MOUNT_JOINT, link, nt, nt_edge
+from derive_fixtures import MOUNT_JOINT, link, nt, nt_edge
 
 from rgdsl.derive import (
     DeriveError,

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import FROZEN_LAKE
+from derive_fixtures import FROZEN_LAKE
 
 from rgdsl.derive import (
     Derivation,

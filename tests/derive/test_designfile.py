@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import FROZEN_LAKE
+from derive_fixtures import FROZEN_LAKE
 
 from rgdsl.derive import canonical_hash, ordered_edges, replay, replay_indices
 from rgdsl.derive.designfile import load_design, save_design

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import FROZEN_LAKE
-from test_trace import EXPECTED, trace
+from derive_fixtures import FROZEN_LAKE, trace
+from derive_fixtures import FROZEN_LAKE_MATCHES as EXPECTED
 
 from rgdsl.derive import canonical_hash, hash_is_exact, is_complete, random_derivation, replay
 

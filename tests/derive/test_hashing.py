@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import networkx as nx
 import numpy as np
-from fixtures import nt, nt_edge, standard_grammar
+from derive_fixtures import nt, nt_edge, standard_grammar
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

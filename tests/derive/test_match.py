@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fixtures import P, nt, nt_edge
+from derive_fixtures import P, nt, nt_edge
 
 from rgdsl.derive import (
     Match,

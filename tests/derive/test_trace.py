@@ -3,35 +3,15 @@
 from __future__ import annotations
 
 import pytest
-from conftest import FROZEN_LAKE
+from derive_fixtures import FROZEN_LAKE, trace
+from derive_fixtures import FROZEN_LAKE_MATCHES as EXPECTED
 
 from rgdsl.derive import (
-    apply_rule,
     derive,
-    first_applicable_match,
-    initial_graph,
     is_complete,
     ordered_edges,
     replay_indices,
 )
-
-EXPECTED = [
-    [0], [2, 1], [1, 3], [2, 4], [3, 5], [0, 1],
-    [0, 1], [1, 2], [1, 0], [0], [6, 5], [0],
-    [4, 6], [3, 4], [5], [7, 8], [4, 5], [5],
-    [0], [4, 6], [9, 5], [4, 9], [0], [6], [6],
-]  # fmt: skip
-
-
-def trace(grammar, indices):
-    G = initial_graph(grammar)
-    out = []
-    for step, index in enumerate(indices, start=1):
-        rule = grammar.rules[index]
-        match = first_applicable_match(rule, G)
-        out.append(list(match.nodes))
-        G = apply_rule(G, rule, match, step=step)
-    return out, G
 
 
 def test_first_match_indices_match_the_original_at_every_step(any_standard) -> None:

@@ -10,8 +10,13 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
+from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.design import initial_graph
 from rgdsl.derive.grammar import Grammar, Symbol
+from rgdsl.derive.match import first_applicable_match
 from rgdsl.derive.rule import (
     EdgeLabel,
     NodeLabel,
@@ -239,3 +244,36 @@ def toy_grammar() -> Grammar:
         Symbol("joint", "edge", True),
     )
     return Grammar("toy", "s", 10, symbols, rules)
+
+
+#: The FrozenLake README sequence of original-semantics §1.11.
+FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
+
+#: Its first-match node indices at every step (original-semantics §1.11).
+FROZEN_LAKE_MATCHES = [
+    [0], [2, 1], [1, 3], [2, 4], [3, 5], [0, 1],
+    [0, 1], [1, 2], [1, 0], [0], [6, 5], [0],
+    [4, 6], [3, 4], [5], [7, 8], [4, 5], [5],
+    [0], [4, 6], [9, 5], [4, 9], [0], [6], [6],
+]  # fmt: skip
+
+
+def trace(grammar: Grammar, indices: list[int]):
+    """Apply each rule index at its first applicable match; the matches and the final graph."""
+    G = initial_graph(grammar)
+    out = []
+    for step, index in enumerate(indices, start=1):
+        rule = grammar.rules[index]
+        match = first_applicable_match(rule, G)
+        out.append(list(match.nodes))
+        G = apply_rule(G, rule, match, step=step)
+    return out, G
+
+
+def compiled_standard() -> Grammar:
+    """``load_grammar("standard")``, or skip while the ``.rg`` compiler is not there yet."""
+    lang = pytest.importorskip("rgdsl.lang")
+    load = getattr(lang, "load_grammar", None)
+    if load is None:
+        pytest.skip("rgdsl.lang.load_grammar is not available yet")
+    return load("standard")

@@ -10,7 +10,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "derive"))
 
-from fixtures import nt, nt_edge, standard_grammar
+from derive_fixtures import FROZEN_LAKE, nt, nt_edge, standard_grammar
 
 from rgdsl.derive import replay, replay_indices
 from rgdsl.derive.attrs import LinkAttrs
@@ -20,7 +20,6 @@ from rgdsl.diag import DeriveError
 from rgdsl.robot import build_robot, find_root
 
 G0 = standard_grammar()
-FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
 
 
 def design(seq):

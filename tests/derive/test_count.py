@@ -1,0 +1,60 @@
+"""Counting designs: the state DP against naive enumeration and against hand counts."""
+
+from __future__ import annotations
+
+import pytest
+
+from rgdsl.derive import canonical_hash, is_complete
+from rgdsl.derive.count import count_designs, iter_derivations
+from rgdsl.diag import ConfigError
+
+
+def naive(grammar, n, mode="all"):
+    return {canonical_hash(G) for _, G in iter_derivations(grammar, n, mode=mode) if is_complete(G)}
+
+
+@pytest.mark.parametrize("n", range(0, 8))
+def test_toy_count_equals_naive_enumeration(toy, n: int) -> None:
+    assert set(count_designs(toy, n).designs) == naive(toy, n)
+
+
+@pytest.mark.parametrize("n", range(0, 6))
+def test_standard_count_equals_naive_enumeration(standard, n: int) -> None:
+    assert set(count_designs(standard, n).designs) == naive(standard, n)
+
+
+@pytest.mark.parametrize("n", [4, 5])
+def test_first_match_count_equals_naive_first_match_enumeration(standard, n: int) -> None:
+    assert set(count_designs(standard, n, mode="first").designs) == naive(standard, n, "first")
+
+
+def test_standard_counts_match_the_step_accounting(standard) -> None:
+    # 3n + 1 + 3K steps (original-semantics §1.9): 4 steps give the bare segment; 7 steps add
+    # two segments with one of 4 body joints, or one segment with a 1-link leg pair
+    # (2 link types x 6 joints).
+    result = count_designs(standard, 7)
+    assert result.by_steps == {4: 1, 7: 4 + 12}
+
+
+def test_kept_derivations_replay_to_their_designs(standard) -> None:
+    from rgdsl.derive import derive
+
+    result = count_designs(standard, 7, keep_derivations=True)
+    for h, steps in result.designs.items():
+        assert canonical_hash(derive(standard, steps)) == h
+
+
+def test_complete_designs_that_rules_still_change_are_counted(toy) -> None:
+    # toy's `stretch` rewrites finished links; the stretched variants are designs too
+    result = count_designs(toy, 7)
+    assert result.count > len(count_designs(toy, 5).designs) >= 1
+
+
+def test_state_limit_is_a_clear_error(standard) -> None:
+    with pytest.raises(ConfigError, match="more than 10 states"):
+        count_designs(standard, 8, max_states=10)
+
+
+def test_negative_budget_is_refused(standard) -> None:
+    with pytest.raises(ConfigError):
+        count_designs(standard, -1)
