@@ -13,9 +13,11 @@ What the printer decides, and why
   the grammar already names (``type_name`` of a label compiled from ``.rg``) keeps its name;
   otherwise the name comes from where the attributes first appear: ``make_X`` refinements give
   ``X``, a created node or the edge into it gives the node's name (``limb_mount``,
-  ``limb_mount_joint``), a rule that makes one kind of link gives its own name (``make_X``:
-  ``X``), anything else ``X_NODE``. Only non-default attributes are printed
-  (a joint's ``type`` always is), with units (``m``, ``deg``, ``kg/m``, ``N*m``).
+  ``limb_mount_joint``; nodes ``arm_l`` and ``arm_r`` of one type give ``arm``), a rule that
+  makes one kind of link gives its own name (``make_X``: ``X``), a ``body`` finished in place
+  among other links gives ``body_link``, anything else ``X_NODE``. Only non-default
+  attributes are printed (a joint's ``type`` always is), with units (``m``, ``deg``,
+  ``kg/m``, ``N*m``).
 - A rule that is exactly the expansion of the one-line refinement sugar prints as
   ``rule r: A => B``; every other rule prints as ``rule r { lhs {...} rhs {...} }`` with every
   node declared, in order, before the edges.
@@ -35,7 +37,7 @@ from dataclasses import dataclass
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import Grammar, Symbol
-from rgdsl.derive.rule import EdgeLabel, NodeLabel, RhsEdge, Rule
+from rgdsl.derive.rule import EdgeLabel, NodeLabel, RhsEdge, RhsNode, Rule
 from rgdsl.diag import Diagnostic, GrammarError, Severity
 
 __all__ = ["KEYWORDS", "format_angle", "format_number", "grammar_to_rg"]
@@ -252,6 +254,8 @@ class _Printer:
                     fallback = _shared_name(created[key])
                 elif len(links) == 1:  # the rule makes one kind of link: name it after the rule
                     fallback = short
+                elif (symbol := _kept_symbol(rule, node)) and not symbol.endswith("link"):
+                    fallback = f"{symbol}_link"  # a `body` finished in place: `body_link`
                 else:
                     fallback = f"{short}_{node.name}"
                 self._add_type(self._key("link", label), fallback, f"{short}_{node.name}")
@@ -395,6 +399,13 @@ class _Printer:
             *_block("rhs", rhs),
             "}",
         ]
+
+
+def _kept_symbol(rule: Rule, node: RhsNode) -> str | None:
+    """The symbol a kept node's pattern requires (``None`` for created or unlabelled nodes)."""
+    if node.lhs_index is None:
+        return None
+    return rule.lhs_nodes[node.lhs_index].symbol
 
 
 def _shared_name(names: list[str]) -> str:
