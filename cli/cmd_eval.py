@@ -49,7 +49,7 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
     """The design graph named on the command line, and a label for the result."""
     from rgdsl.derive import Step, derive, is_complete, replay, replay_indices
 
-    if source.endswith(".json") and Path(source).is_file():
+    if source.endswith(".json"):
         if rules or indices:
             raise ConfigError("--rules/--indices apply to a grammar, not to a design file.")
         from rgdsl.derive.designfile import load_design

@@ -66,3 +66,8 @@ def test_same_seed_gives_the_same_reward_line(standard, frozen_lake_text):
     first = _run(*args, "-j", "1").output.splitlines()[0]
     second = _run(*args, "-j", "2").output.splitlines()[0]
     assert first == second
+
+
+def test_missing_design_file_is_one_error_paragraph(tmp_path):
+    out = _run(str(tmp_path / "nope.json"), "--profile", "tiny")
+    assert out.exit_code == 1 and "nope.json" in out.output and "Traceback" not in out.output
