@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.count import CountResult, count_designs
 from rgdsl.derive.derivation import (
     Derivation,
     Step,
@@ -17,6 +18,7 @@ from rgdsl.derive.derivation import (
     replay_indices,
 )
 from rgdsl.derive.design import initial_graph, is_complete, nonterminals, ordered_edges
+from rgdsl.derive.designfile import Design, load_design, save_design
 from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
 from rgdsl.derive.hashing import (
     HASH_VERSION,
@@ -39,8 +41,10 @@ from rgdsl.diag import DeriveError, NoMatchError
 __all__ = [
     "HASH_VERSION",
     "ComponentType",
+    "CountResult",
     "Derivation",
     "DeriveError",
+    "Design",
     "EdgeLabel",
     "ExactKeyTable",
     "Grammar",
@@ -60,6 +64,7 @@ __all__ = [
     "applicable_rules",
     "apply_rule",
     "canonical_hash",
+    "count_designs",
     "derive",
     "first_applicable_match",
     "hash_is_exact",
@@ -68,10 +73,12 @@ __all__ = [
     "is_complete",
     "iter_derivation",
     "iter_matches",
+    "load_design",
     "nonterminals",
     "ordered_edges",
     "random_derivation",
     "replay",
     "replay_indices",
     "same_design",
+    "save_design",
 ]

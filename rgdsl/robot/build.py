@@ -28,7 +28,7 @@ from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.design import ordered_edges
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
 from rgdsl.diag import DeriveError
-from rgdsl.robot.mass import normalize_mass as _normalize
+from rgdsl.robot.mass import BODY_RADIUS
 from rgdsl.robot.model import Link, Robot
 
 __all__ = ["MAX_LINKS", "build_robot", "find_root"]
@@ -165,31 +165,54 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
     out_edges: dict[int, list[tuple[int, int, EdgeLabel]]] = {}
     for u, v, k, label in ordered_edges(G):
         out_edges.setdefault(u, []).append((v, k, label))
-    links: list[Link] = []
+    # First the BFS (cheap tuples), then the links, built once with their final density.
+    entries: list[tuple[int, int, int | None, EdgeLabel | None, bool]] = []
     queue: deque[tuple[int, int, int | None, EdgeLabel | None, bool]] = deque()
     queue.append((root, -1, None, None, False))
     while queue:
-        node, parent, key, edge, mirror = queue.popleft()
-        index = len(links)
+        entry = queue.popleft()
+        index = len(entries)
         if index >= MAX_LINKS:
             raise DeriveError(
                 f"the design graph unfolds into more than {MAX_LINKS} links (too many parallel "
                 f"paths); no simulator could handle such a robot"
             )
-        links.append(
-            Link(
-                index=index,
-                parent=parent,
-                node=node,
-                edge=key,
-                mirrored=mirror,
-                **_link_fields(G._node[node]["label"]),
-                **_joint(edge, mirror),
-            )
-        )
-        for child, k, label in out_edges.get(node, ()):
+        entries.append(entry)
+        mirror = entry[4]
+        for child, k, label in out_edges.get(entry[0], ()):
             queue.append((child, index, k, label, mirror != label.mirror))
-    result = tuple(links)
+    fields = [_link_fields(G._node[e[0]]["label"]) for e in entries]
     if normalize_mass:
-        result = _normalize(result)
-    return Robot(result)
+        body_density = _body_density(fields)
+        if body_density is not None:
+            for f in fields:
+                if _is_body_radius(f["radius"]):
+                    f["density"] = body_density
+    links = tuple(
+        Link(
+            index=index,
+            parent=parent,
+            node=node,
+            edge=key,
+            mirrored=mirror,
+            **f,
+            **_joint(edge, mirror),
+        )
+        for index, ((node, parent, key, edge, mirror), f) in enumerate(
+            zip(entries, fields, strict=True)
+        )
+    )
+    return Robot(links)
+
+
+def _is_body_radius(radius: float) -> bool:
+    return abs(radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
+
+
+def _body_density(fields: list[dict]) -> float | None:
+    """The normalised body density (:mod:`rgdsl.robot.mass`), or None without body links."""
+    body = [f for f in fields if _is_body_radius(f["radius"])]
+    total = sum(f["length"] for f in body)
+    if not body or total <= 0.0:
+        return None
+    return body[-1]["length"] * body[-1]["density"] / total

@@ -116,3 +116,18 @@ def test_cycle_is_an_error_not_a_hang() -> None:
     )
     with pytest.raises(DeriveError, match="cycle"):
         build_robot(G)
+
+
+def test_builder_normalisation_agrees_with_mass_module() -> None:
+    from rgdsl.robot import normalize_mass
+
+    G = design(FROZEN_LAKE)
+    raw = build_robot(G, normalize_mass=False)
+    assert build_robot(G).links == normalize_mass(raw.links)
+
+
+def test_design_without_body_links_keeps_densities() -> None:
+    from rgdsl.robot import normalize_mass
+
+    G = design([0, 1, 2])  # partial: no 0.045 m link yet except the terminalised body
+    assert build_robot(G).links == normalize_mass(build_robot(G, normalize_mass=False).links)
