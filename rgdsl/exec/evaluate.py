@@ -23,7 +23,7 @@ import numpy as np
 from rgdsl.control.config import MPPIConfig, apply_overrides
 from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
-from rgdsl.diag import DesignFileError
+from rgdsl.diag import DeriveError, DesignFileError
 
 if TYPE_CHECKING:
     import mujoco
@@ -161,8 +161,17 @@ def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
         return design
     import networkx as nx
 
+    from rgdsl.derive import is_complete, nonterminals
+
     if not isinstance(design, nx.Graph):  # a loaded design file (rgdsl.derive.designfile)
         design = getattr(design, "graph", design)
+    if not is_complete(design):
+        nodes, edges = nonterminals(design)
+        raise DeriveError(
+            f"the design is partial ({len(nodes)} nonterminal node(s), {len(edges)} "
+            f"nonterminal edge(s) left), so it has no robot to evaluate; derive it until it "
+            f"is complete."
+        )
     return build_robot(design)
 
 

@@ -101,3 +101,12 @@ def test_quick_profile_is_thread_count_independent_on_a_real_design(frozen_lake)
     two = evaluate(frozen_lake, profile="quick", seed=1, nthread=2)
     assert one.valid and one.reward == two.reward
     np.testing.assert_array_equal(one.controls, two.controls)
+
+
+def test_a_partial_design_is_an_error_naming_the_problem(standard):
+    from rgdsl.derive import replay, replay_indices
+    from rgdsl.diag import DeriveError
+
+    partial = replay(standard, replay_indices(standard, [0, 1]))
+    with pytest.raises(DeriveError, match="partial"):
+        evaluate(partial, profile="tiny")
