@@ -22,10 +22,13 @@ Two action models:
   match only. "First" depends on node order, so states are merged by their exact *ordered*
   form instead.
 
-Cost grows with the number of distinct states within the budget, which for the standard grammar
-grows exponentially with it (about ×3 per step); budgets up to ~14-16 steps finish in seconds
-to minutes. :func:`iter_derivations` is the naive reference (every derivation, no merging),
-used to cross-check the count for small budgets.
+Cost grows with the number of distinct states within the budget. For the standard grammar
+that is about ×3.5 per step (1,664 states at 8 steps, 5,289 at 9, 20,886 at 10: 2 s, 5 s and
+30 s on one core), so budgets up to ~12 steps are practical; the full 40-step space holds on
+the order of 10^13 designs (one 12-link leg alone has 12^12 variants) and no state-by-state
+method can reach it. The naive walk over derivations is far worse (4,009,245 derivations for
+7 steps against 481 states). :func:`iter_derivations` is that naive reference (every
+derivation, no merging), used to cross-check the count for small budgets.
 """
 
 from __future__ import annotations

@@ -196,6 +196,12 @@ def iter_matches(
         index = HostIndex(G)
     if not index.could_match(plan):
         return
+    if n == 1 and not rule.lhs_edges:
+        # Fast path for single-node rules (most refinements): every candidate is a match.
+        symbol = plan.symbols[0]
+        for v in index.by_symbol.get(symbol, ()) if symbol is not None else range(len(G)):
+            yield Match((v,), ())
+        return
     assigned = [-1] * n
     used: set[int] = set()
 

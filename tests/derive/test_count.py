@@ -58,3 +58,10 @@ def test_state_limit_is_a_clear_error(standard) -> None:
 def test_negative_budget_is_refused(standard) -> None:
     with pytest.raises(ConfigError):
         count_designs(standard, -1)
+
+
+@pytest.mark.slow
+def test_standard_ten_step_count_matches_the_step_accounting(standard) -> None:
+    # 10 steps: three bare segments (4^2 body-joint pairs), two segments one of which has a
+    # 1-link leg pair (2 x 4 x 12), or one segment with a 2-link leg pair (12^2).
+    assert count_designs(standard, 10).by_steps == {4: 1, 7: 16, 10: 16 + 96 + 144}
