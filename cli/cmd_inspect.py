@@ -33,6 +33,7 @@ def robot_report(robot: Robot) -> dict:
                 "index": link.index,
                 "parent": link.parent,
                 "node": link.node,
+                "symbol": link.symbol,
                 "joint": link.joint_type,
                 "mirrored": link.mirrored,
                 "shape": link.shape,
@@ -84,6 +85,6 @@ def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -
         click.echo(
             f"{row['index']:>4} {row['parent']:>6} {row['joint']:<6} "
             f"{'M' if row['mirrored'] else ' '} {row['shape']:<8} {row['length']:>7.3f} "
-            f"{row['radius']:>7.3f} {row['mass']:>7.4f}"
+            f"{row['radius']:>7.3f} {row['mass']:>7.4f}  {row['symbol']}"
         )
     click.echo(f"total mass {report['total_mass']:.4f} kg")
