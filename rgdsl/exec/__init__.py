@@ -5,6 +5,6 @@ Write ``from rgdsl.exec import evaluate``; this package never imports the CLI.
 
 from __future__ import annotations
 
-from rgdsl.exec.evaluate import EvalResult, evaluate, load_result
+from rgdsl.exec.evaluate import EvalResult, build_model, evaluate, load_result, resolve_config
 
-__all__ = ["EvalResult", "evaluate", "load_result"]
+__all__ = ["EvalResult", "build_model", "evaluate", "load_result", "resolve_config"]
