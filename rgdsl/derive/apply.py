@@ -32,7 +32,6 @@ class _Plan:
     kept: tuple[int, ...]  # LHS indices of kept nodes, LHS order
     kept_rhs: tuple[int, ...]  # their RHS indices
     created: tuple[int, ...]  # RHS indices of created nodes, RHS order
-    slot: tuple[int, ...]  # RHS index -> position among (kept + created)
     preserved: tuple[tuple[int, int], ...]  # (RHS edge index, LHS edge index), RHS order
     created_edges: tuple[int, ...]  # RHS edge indices, RHS order
 
@@ -41,9 +40,6 @@ def _make_plan(rule: Rule) -> _Plan:
     kept = rule.kept
     kept_rhs = tuple(rule.rhs_index_of(i) for i in kept)
     created = rule.created
-    slot = [0] * len(rule.rhs_nodes)
-    for pos, r in enumerate(kept_rhs + created):
-        slot[r] = pos
     lhs_by_name = {pe.name: j for j, pe in enumerate(rule.lhs_edges) if pe.name is not None}
     preserved = []
     created_edges = []
@@ -58,7 +54,7 @@ def _make_plan(rule: Rule) -> _Plan:
             )
         else:
             created_edges.append(r)
-    return _Plan(kept, kept_rhs, created, tuple(slot), tuple(preserved), tuple(created_edges))
+    return _Plan(kept, kept_rhs, created, tuple(preserved), tuple(created_edges))
 
 
 _PLANS: dict[int, tuple[Rule, _Plan]] = {}

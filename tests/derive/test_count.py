@@ -65,3 +65,9 @@ def test_standard_ten_step_count_matches_the_step_accounting(standard) -> None:
     # 10 steps: three bare segments (4^2 body-joint pairs), two segments one of which has a
     # 1-link leg pair (2 x 4 x 12), or one segment with a 2-link leg pair (12^2).
     assert count_designs(standard, 10).by_steps == {4: 1, 7: 16, 10: 16 + 96 + 144}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [6, 7])
+def test_standard_count_equals_naive_enumeration_slow(standard, n: int) -> None:
+    assert set(count_designs(standard, n).designs) == naive(standard, n)
