@@ -32,9 +32,9 @@ __all__ = ["count"]
 @click.option(
     "--max-states",
     type=int,
-    default=5_000_000,
+    default=500_000,
     show_default=True,
-    help="Give up beyond this many distinct states.",
+    help="Give up beyond this many distinct states (each costs ~1-2 ms).",
 )
 def count(
     grammar: str, max_steps: int, first_match: bool, enumerate_: bool, max_states: int
