@@ -19,9 +19,9 @@ from dataclasses import dataclass, replace
 
 import networkx as nx
 
-from rgdsl.derive.design import assemble, ordered_edges
+from rgdsl.derive.design import assemble
 from rgdsl.derive.match import Match, is_applicable
-from rgdsl.derive.rule import EdgeLabel, NodeLabel, Rule
+from rgdsl.derive.rule import NodeLabel, Rule
 from rgdsl.diag import DeriveError
 
 __all__ = ["apply_rule"]
@@ -128,20 +128,33 @@ def apply_rule(
         created = {"label": label, "name": rhs.name, "rule": rule.name}
         if step is not None:
             created["step"] = step
+        if rhs.span is not None:
+            created["span"] = rhs.span
         attrs.append(created)
 
     captured = {k for keys in match.edges for k in keys}
-    old = ordered_edges(G)
-    edges: list[tuple[int, int, EdgeLabel]] = [
-        (new_id[u], new_id[v], lab) for u, v, k, lab in old if k not in captured
+    old = sorted(
+        (
+            (u, v, k, d)
+            for u, nbrs in G._succ.items()
+            for v, keyed in nbrs.items()
+            for k, d in keyed.items()
+        ),
+        key=lambda e: e[2],
+    )
+    edges: list[tuple[int, int, dict]] = [
+        (new_id[u], new_id[v], d) for u, v, k, d in old if k not in captured
     ]
     if plan.preserved:
-        labels = {k: lab for _, _, k, lab in old if k in captured}
+        data = {k: d for _, _, k, d in old if k in captured}
         for r, j in plan.preserved:
             e = rule.rhs_edges[r]
             for k in match.edges[j]:
-                edges.append((rhs_id[e.source], rhs_id[e.target], labels[k]))
+                edges.append((rhs_id[e.source], rhs_id[e.target], data[k]))
     for r in plan.created_edges:
         e = rule.rhs_edges[r]
-        edges.append((rhs_id[e.source], rhs_id[e.target], e.label))  # type: ignore[arg-type]
+        created = {"label": e.label, "rule": rule.name}
+        if step is not None:
+            created["step"] = step
+        edges.append((rhs_id[e.source], rhs_id[e.target], created))
     return assemble(attrs, edges)

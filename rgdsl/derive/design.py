@@ -9,7 +9,9 @@ A *design graph* is a :class:`networkx.MultiDiGraph` laid out exactly like the o
   rule-local name the node was created under (display only), and optionally ``"rule"`` and
   ``"step"`` (provenance: the rule and 1-based step that created it);
 - edges are keyed by ints ``0 .. m-1`` **in the original's edge order**, renumbered after every
-  application; edge attribute ``"label"`` is an :class:`~rgdsl.derive.rule.EdgeLabel`.
+  application; edge attribute ``"label"`` is an :class:`~rgdsl.derive.rule.EdgeLabel`, and
+  created edges carry ``"rule"``/``"step"`` provenance too (created nodes also ``"span"``, the
+  RHS node's source span, when the grammar was compiled from text).
 
 Iterate edges with :func:`ordered_edges`, never with ``G.edges`` (networkx groups them by
 source node, which is not the original's order).
@@ -60,8 +62,13 @@ def ordered_edges(G: nx.MultiDiGraph) -> list[tuple[int, int, int, EdgeLabel]]:
     return edges
 
 
-def assemble(node_attrs: list[dict], edges: Iterable[EdgeRecord]) -> nx.MultiDiGraph:
+def assemble(
+    node_attrs: list[dict], edges: Iterable[tuple[int, int, EdgeLabel | dict]]
+) -> nx.MultiDiGraph:
     """A design graph from node attribute dicts (node order) and edges (edge order).
+
+    Each edge is ``(source, target, label)`` or ``(source, target, attribute dict)`` (the dict
+    holds ``"label"`` and any provenance; it is copied).
 
     Fills networkx's adjacency dicts directly: rewriting builds thousands of small graphs per
     second, and ``add_node``/``add_edge`` dominated its cost. The result is an ordinary
@@ -72,18 +79,23 @@ def assemble(node_attrs: list[dict], edges: Iterable[EdgeRecord]) -> nx.MultiDiG
     G._node.update(enumerate(node_attrs))
     succ: dict[int, dict] = {i: {} for i in range(n)}
     pred: dict[int, dict] = {i: {} for i in range(n)}
-    for k, (u, v, label) in enumerate(edges):
+    for k, (u, v, data) in enumerate(edges):
         keyed = succ[u].get(v)
         if keyed is None:
             keyed = succ[u][v] = pred[v][u] = {}
-        keyed[k] = {"label": label}
+        keyed[k] = dict(data) if isinstance(data, dict) else {"label": data}
     G._succ.update(succ)
     G._pred.update(pred)
     return G
 
 
-def from_records(nodes: Iterable[NodeRecord], edges: Iterable[EdgeRecord]) -> nx.MultiDiGraph:
-    """Build a design graph from nodes and edges listed in order (ids and keys = positions)."""
+def from_records(
+    nodes: Iterable[NodeRecord], edges: Iterable[tuple[int, int, EdgeLabel | dict]]
+) -> nx.MultiDiGraph:
+    """Build a design graph from nodes and edges listed in order (ids and keys = positions).
+
+    An edge is ``(source, target, label)`` or ``(source, target, {"label": ..., provenance})``.
+    """
     attrs = [{"label": label, "name": name, **prov} for label, name, prov in nodes]
     edges = list(edges)
     for u, v, _ in edges:

@@ -77,6 +77,10 @@ def graph_to_dict(G: nx.MultiDiGraph) -> dict:
             entry["type"] = label.type_name
         entry["mirror"] = label.mirror
         entry["joint"] = None if label.joint is None else _plain(asdict(label.joint))
+        data = G.edges[u, v, k]
+        for key in ("rule", "step"):
+            if key in data:
+                entry[key] = data[key]
         edges.append(entry)
     return {"nodes": nodes, "edges": edges}
 
@@ -97,7 +101,8 @@ def graph_from_dict(data: dict) -> nx.MultiDiGraph:
     for e in sorted(data["edges"], key=lambda e: e["key"]):
         joint = None if e["joint"] is None else JointAttrs(**_tuples(e["joint"], vec))
         label = EdgeLabel(e["symbol"], joint, mirror=bool(e["mirror"]), type_name=e.get("type"))
-        edges.append((e["source"], e["target"], label))
+        prov = {k: e[k] for k in ("rule", "step") if k in e}
+        edges.append((e["source"], e["target"], {"label": label, **prov}))
     return from_records(nodes, edges)
 
 

@@ -127,3 +127,15 @@ def test_created_nodes_record_rule_and_step(standard) -> None:
     G = apply_rule(initial_graph(standard), standard.rules[0], Match((0,), ()), step=1)
     assert G.nodes[1]["rule"] == "make_robot" and G.nodes[1]["step"] == 1
     assert G.nodes[1]["name"] == "body"
+
+
+def test_created_edges_record_provenance_and_preserved_edges_keep_theirs(standard) -> None:
+    G = derive(standard, [Step("make_robot"), Step("append_body")])
+    data = {k: G.edges[u, v, k] for u, v, k, _ in ordered_edges(G)}
+    # head->body is untouched and body->new body is make_robot's body->tail edge, preserved
+    # and re-attached by append_body: both keep step 1. new body->tail is created at step 2.
+    assert [(d["rule"], d["step"]) for d in data.values()] == [
+        ("make_robot", 1),
+        ("make_robot", 1),
+        ("append_body", 2),
+    ]

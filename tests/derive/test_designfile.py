@@ -28,6 +28,9 @@ def test_round_trip_without_grammar_keeps_every_attribute(saved: Path, standard)
     assert [H.nodes[v]["label"] for v in H] == [G.nodes[v]["label"] for v in G]
     assert ordered_edges(H) == ordered_edges(G)
     assert [H.nodes[v].get("step") for v in H] == [G.nodes[v].get("step") for v in G]
+    assert [H.edges[u, v, k].get("step") for u, v, k, _ in ordered_edges(H)] == [
+        G.edges[u, v, k].get("step") for u, v, k, _ in ordered_edges(G)
+    ]
 
 
 def test_round_trip_with_grammar_replays_the_derivation(saved: Path, standard) -> None:
