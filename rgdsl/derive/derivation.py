@@ -34,6 +34,7 @@ __all__ = [
     "Step",
     "derive",
     "iter_derivation",
+    "iter_next_states",
     "random_derivation",
     "replay",
     "replay_indices",
@@ -157,6 +158,18 @@ def replay_indices(grammar: Grammar, indices: Sequence[int]) -> Derivation:
         G = apply_rule(G, rule, match, step=number, check=False)
         steps.append(Step(rule.name, 0))
     return Derivation.for_grammar(grammar, steps)
+
+
+def iter_next_states(
+    grammar: Grammar, G: nx.MultiDiGraph, *, step: int | None = None
+) -> Iterator[tuple[int, Match, nx.MultiDiGraph]]:
+    """The original's search successors: ``(rule index, first applicable match, next graph)``
+    for every applicable rule, in rule order (lazy: each graph is built when reached)."""
+    index = HostIndex(G)
+    for i, rule in enumerate(grammar.rules):
+        m = first_applicable_match(rule, G, index=index)
+        if m is not None:
+            yield i, m, apply_rule(G, rule, m, step=step, check=False)
 
 
 def random_derivation(

@@ -98,3 +98,16 @@ def test_random_derivations_are_valid_replays(standard) -> None:
         G = replay(standard, d)
         complete += is_complete(G)
     assert complete > 0
+
+
+def test_next_states_are_the_applicable_rules_at_their_first_match(standard) -> None:
+    from rgdsl.derive import applicable_rules, iter_next_states
+
+    G = derive(standard, [Step("make_robot"), Step("append_body")])
+    nxt = list(iter_next_states(standard, G))
+    assert [i for i, _, _ in nxt] == applicable_rules(standard, G)
+    i, match, H = nxt[0]
+    expected = derive(
+        standard, [Step("make_robot"), Step("append_body"), Step(standard.rules[i].name)]
+    )
+    assert canonical_hash(H) == canonical_hash(expected)
