@@ -106,7 +106,7 @@ def test_next_states_are_the_applicable_rules_at_their_first_match(standard) -> 
     G = derive(standard, [Step("make_robot"), Step("append_body")])
     nxt = list(iter_next_states(standard, G))
     assert [i for i, _, _ in nxt] == applicable_rules(standard, G)
-    i, match, H = nxt[0]
+    i, _, H = nxt[0]
     expected = derive(
         standard, [Step("make_robot"), Step("append_body"), Step(standard.rules[i].name)]
     )
