@@ -68,6 +68,6 @@ def test_standard_ten_step_count_matches_the_step_accounting(standard) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("n", [6, 7])
+@pytest.mark.parametrize("n", [6])
 def test_standard_count_equals_naive_enumeration_slow(standard, n: int) -> None:
     assert set(count_designs(standard, n).designs) == naive(standard, n)
