@@ -233,7 +233,6 @@ def search(
         stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
         store_path = Path(f"search-{name}-{stamp}.sqlite")
     store, resumed = Store.open_or_create(store_path, meta)
-    err = click.get_text_stream("stderr")
     verb = "resuming" if resumed else "starting"
     click.echo(
         f"{verb} {name} search of {g.name!r} on {terrain!r}; results in {store_path}", err=True
@@ -271,7 +270,7 @@ def search(
     if summary.best_rules is not None:
         click.echo("best design: " + ", ".join(g.rule_names[i] for i in summary.best_rules))
     if summary.exhausted:
-        click.echo("the design space is exhausted (no valid design left to propose)", file=err)
+        click.echo("the design space is exhausted (no valid design left to propose)", err=True)
     click.echo(f"results: {store_path}  (rgc best {store_path}; rgc plot {store_path})")
 
 

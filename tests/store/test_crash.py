@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from rgdsl.diag import StoreError
 from rgdsl.search import get_backend, run_search
 from rgdsl.search.toy import ToySpace, toy_reward
 from rgdsl.store import SearchMeta, Store
@@ -70,7 +71,7 @@ def test_sigkill_mid_search_loses_nothing_and_repeats_nothing(tmp_path: Path, na
                 try:
                     with Store.open(path) as reader:
                         killed_at = reader.count_evaluations()
-                except Exception:
+                except StoreError:  # the child may still be creating it
                     killed_at = 0
                 if killed_at >= 20:
                     break

@@ -100,8 +100,12 @@ class GHSSearch(SearchBackend):
         self.vhat: dict[str, float] = {}
         self.pool: deque[tuple[str, tuple[int, ...]]] = deque(maxlen=cfg.states_pool_capacity)
         self._features: OrderedDict[str, tuple[torch.Tensor, torch.Tensor]] = OrderedDict()
+        self._transitions: OrderedDict[str, tuple[tuple[int, ...], list[DesignState]]] = (
+            OrderedDict()
+        )
         self._values: dict[str, float] = {}  # V under the current weights (cleared on training)
         self.invalid_candidates = 0
+        self._pending = 0
 
     # -- schedule and value function ----------------------------------------------------
 
@@ -153,13 +157,12 @@ class GHSSearch(SearchBackend):
             state = self.space.initial()
             trajectory = [state]
             while not self.space.is_complete(state):
-                actions = self.space.actions(state)
-                if not actions:
+                nexts = self._children(state)
+                if not nexts:
                     break
                 if self.rng.random() < eps:
-                    state = self.space.step(state, actions[int(self.rng.integers(len(actions)))])
+                    state = nexts[int(self.rng.integers(len(nexts)))]
                 else:
-                    nexts = [self.space.step(state, a) for a in actions]
                     state = nexts[int(np.argmax(self.predict(nexts)))]
                 trajectory.append(state)
             if self.space.is_complete(state):
@@ -167,8 +170,23 @@ class GHSSearch(SearchBackend):
             self.invalid_candidates += 1
         return None
 
+    def _children(self, state: DesignState) -> list[DesignState]:
+        """Every next state of ``state``, in action order (cached: rewriting is deterministic,
+        and a greedy walk that ends incomplete is regenerated along the same path)."""
+        hit = self._transitions.get(state.key)
+        if hit is not None and hit[0] == state.rules:
+            self._transitions.move_to_end(state.key)
+            return hit[1]
+        nexts = [self.space.step(state, a) for a in self.space.actions(state)]
+        self._transitions[state.key] = (state.rules, nexts)
+        if len(self._transitions) > self.config.feature_cache:
+            self._transitions.popitem(last=False)
+        return nexts
+
     def propose(self) -> Proposal | None:
-        eps, eps_sample = self.epsilons()
+        # with -j N, N proposals are in flight: they are iterations done, done+1, ...
+        iteration = self.iterations_done + self._pending
+        eps, eps_sample = self.epsilons(iteration)
         n = 1 if self.rng.random() < eps_sample else self.config.num_samples
         candidates = [c for c in (self._candidate(eps) for _ in range(n)) if c is not None]
         if not candidates:
@@ -183,12 +201,14 @@ class GHSSearch(SearchBackend):
             "predicted": predicted[best],
             "_trajectory": [(s.key, s.rules) for s in chosen],
         }
-        return Proposal(chosen[-1], self.iterations_done, info)
+        self._pending += 1
+        return Proposal(chosen[-1], iteration, info)
 
     # -- evaluation and learning phases -------------------------------------------------
 
     def observe(self, proposal: Proposal, outcome: Outcome) -> TrainingRecord:
         cfg = self.config
+        self._pending = max(0, self._pending - 1)
         reward = outcome.reward if outcome.valid else cfg.invalid_reward
         for key, rules in proposal.info["_trajectory"]:
             if key not in self.vhat:

@@ -1,0 +1,134 @@
+"""``rgc results``: summarise a results store, export it as CSV, or import original logs.
+
+Forms::
+
+    rgc results run.sqlite                 # summary: counts, best rewards, timings
+    rgc results run.sqlite --csv [-o F]    # the original's columns, then ours
+    rgc results import mcts_*.csv --grammar standard -o run.sqlite
+
+An import replays every row's rule indices (each at its first applicable match) and reports
+the rows that do not replay with their file and line; the others are imported.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import click
+
+from rgdsl.diag import ConfigError
+
+if TYPE_CHECKING:
+    from rgdsl.store import Store
+
+
+@click.command("results")
+@click.argument("args", nargs=-1, required=True)
+@click.option("--csv", "as_csv", is_flag=True, help="Write every evaluation as CSV.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Output file (CSV export) or the new store (import).",
+)
+@click.option("--grammar", default=None, help="Import: the grammar the logs were searched in.")
+@click.option("--terrain", default="flat", show_default=True, help="Import: their terrain.")
+@click.option("--algo", default="mcts", show_default=True, help="Import: their algorithm.")
+def results(
+    args: tuple[str, ...],
+    as_csv: bool,
+    output: Path | None,
+    grammar: str | None,
+    terrain: str,
+    algo: str,
+) -> None:
+    """Summarise or export a results store, or `import` original CSV logs into a new one."""
+    if args[0] == "import":
+        _import(args[1:], grammar, output, terrain, algo)
+        return
+    if len(args) != 1:
+        raise ConfigError("give one results store (or `rgc results import CSV... -o STORE`).")
+    from rgdsl.store import Store
+
+    with Store.open(args[0]) as store:
+        if as_csv:
+            from rgdsl.store.csv_io import export_csv
+
+            if output is None:
+                export_csv(store, sys.stdout)
+            else:
+                with output.open("w", newline="", encoding="utf-8") as handle:
+                    n = export_csv(store, handle)
+                click.echo(f"wrote {n} evaluations to {output}", err=True)
+            return
+        _summary(store)
+
+
+def _summary(store: Store) -> None:
+    meta = store.meta
+    rows = list(store.iter_evaluations())
+    valid = [r for r in rows if r.valid]
+    iterations = 1 + max((r.iteration for r in rows), default=-1)
+    click.echo(f"store       {store.path}")
+    click.echo(
+        f"search      {meta.backend} seed {meta.seed} on {meta.terrain!r}, "
+        f"grammar {meta.grammar_name!r} ({meta.grammar_hash[:12]})"
+    )
+    click.echo(f"evaluations {len(rows)} ({len(valid)} valid) over {iterations} iterations")
+    if valid:
+        best = max(valid, key=lambda r: r.reward)
+        click.echo(
+            f"best        {best.reward:.4f} at iteration {best.iteration} "
+            f"({len(best.rule_indices)} steps)"
+        )
+        wall = sum(r.wall_time for r in rows)
+        click.echo(f"sim time    {wall:.1f} s in total, {wall / len(rows):.2f} s per evaluation")
+        mean_steps = sum(len(r.rule_indices) for r in rows) / len(rows)
+        click.echo(f"steps       {mean_steps:.1f} rules per evaluated design on average")
+    ckpt = store.last_checkpoint()
+    if ckpt is not None:
+        click.echo(
+            f"checkpoint  before evaluation {ckpt.next_index} "
+            f"({ckpt.iterations_done} iterations done)"
+        )
+
+
+def _import(
+    paths: tuple[str, ...], grammar: str | None, output: Path | None, terrain: str, algo: str
+) -> None:
+    if not paths:
+        raise ConfigError("rgc results import: give one or more CSV logs.")
+    if grammar is None or output is None:
+        raise ConfigError("rgc results import needs --grammar G and -o NEW_STORE.sqlite.")
+    from rgdsl.lang import load_grammar
+    from rgdsl.store import SearchMeta, Store
+    from rgdsl.store.csv_io import import_csv
+
+    g = load_grammar(grammar) if not grammar.endswith(".dot") else _dot(grammar)
+    meta = SearchMeta(
+        grammar_name=g.name,
+        grammar_hash=g.content_hash,
+        grammar_text=g.source_text or "",
+        terrain=terrain,
+        evaluator_config={"imported_from": [str(Path(p).name) for p in paths]},
+        search_config={},
+        backend=algo,
+        seed=0,
+    )
+    with Store.create(output, meta) as store:
+        report = import_csv(paths, g, store)
+    for problem in report.problems:
+        click.echo(f"skipped {problem}", err=True)
+    click.echo(
+        f"imported {report.imported} evaluations into {output}"
+        + (f"; {len(report.problems)} rows skipped" if report.problems else "")
+    )
+
+
+def _dot(path: str) -> object:
+    from rgdsl.lang.dot_import import load_dot
+
+    return load_dot(path)

@@ -1,0 +1,261 @@
+"""rgc search / results / best / plot through click's CliRunner."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+from rgdsl.cli.main import main
+
+from rgdsl.search import Outcome
+from rgdsl.store import Store
+
+
+def _stub_reward(self, state, seed: int) -> Outcome:
+    """Cheap stand-in for MuJoCo: more links is better, mirrored legs invalid past 3."""
+    n = state.graph.number_of_nodes()
+    return Outcome(float(n) / 10.0 + (seed % 7) * 1e-3, "")
+
+
+@pytest.fixture
+def stub_evaluator(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+
+
+def _run(*args: str) -> object:
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+@pytest.mark.parametrize("command", ["search", "results", "best", "plot"])
+def test_help(command: str) -> None:
+    result = _run(command, "--help")
+    assert result.exit_code == 0 and "Usage" in result.output
+
+
+@pytest.mark.parametrize("algo", ["random", "mcts", "ghs"])
+def test_search_writes_a_store(tmp_path: Path, stub_evaluator: None, algo: str) -> None:
+    store = tmp_path / "run.sqlite"
+    # ε kept at 1: a 3-iteration schedule would make an untrained net greedy at once
+    ghs = ["num_samples=2", "opt_iter=2", "eps_end=1.0", "eps_sample_end=1.0"]
+    options = [x for o in ghs for x in ("--option", o)] if algo == "ghs" else []
+    result = _run(
+        "search",
+        "standard",
+        "--algo",
+        algo,
+        "-n",
+        "3",
+        "--store",
+        str(store),
+        "--profile",
+        "tiny",
+        *options,
+    )
+    assert result.exit_code == 0, result.output
+    assert "3 iterations" in result.output and "best reward" in result.output
+    with Store.open(store) as s:
+        assert s.meta.backend == algo and s.meta.grammar_name == "standard"
+        assert s.count_evaluations() >= 3
+
+
+def test_running_again_resumes_and_extends(tmp_path: Path, stub_evaluator: None) -> None:
+    store = str(tmp_path / "run.sqlite")
+    _run("search", "standard", "--algo", "mcts", "-n", "2", "--store", store)
+    result = _run("search", "standard", "--algo", "mcts", "-n", "4", "--store", store)
+    assert result.exit_code == 0
+    assert "resuming" in result.output
+    assert "4 iterations" in result.output
+
+
+def test_resuming_with_another_terrain_is_a_clear_error(tmp_path: Path, stub_evaluator) -> None:
+    store = str(tmp_path / "run.sqlite")
+    _run("search", "standard", "--algo", "random", "-n", "1", "--store", store)
+    result = CliRunner().invoke(
+        main,
+        [
+            "search",
+            "standard",
+            "--algo",
+            "random",
+            "-n",
+            "1",
+            "--store",
+            store,
+            "--terrain",
+            "ridged",
+        ],
+    )
+    assert result.exit_code == 1
+    assert "belongs to a different search" in result.output and "terrain" in result.output
+
+
+def test_ctrl_c_says_how_to_resume(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("rgdsl.search.run_search", interrupted)
+    store = str(tmp_path / "run.sqlite")
+    result = CliRunner().invoke(
+        main, ["search", "standard", "--algo", "random", "-n", "1", "--store", store]
+    )
+    assert result.exit_code == 130
+    assert "Resume with the same command" in result.output and store in result.output
+
+
+def test_unknown_backend_option_is_a_clear_error(tmp_path: Path) -> None:
+    result = CliRunner().invoke(
+        main,
+        [
+            "search",
+            "standard",
+            "--algo",
+            "mcts",
+            "-n",
+            "1",
+            "--option",
+            "bogus=1",
+            "--store",
+            str(tmp_path / "r"),
+        ],
+    )
+    assert result.exit_code == 1 and "max_tries" in result.output
+
+
+def test_ray_executor_without_ray_is_a_clear_error(tmp_path: Path) -> None:
+    pytest.importorskip("sys")
+    try:
+        import ray  # noqa: F401
+
+        pytest.skip("ray is installed")
+    except ImportError:
+        pass
+    result = CliRunner().invoke(
+        main,
+        [
+            "search",
+            "standard",
+            "--algo",
+            "random",
+            "-n",
+            "1",
+            "--executor",
+            "ray",
+            "--store",
+            str(tmp_path / "r"),
+        ],
+    )
+    assert result.exit_code == 1 and "needs Ray" in result.output
+
+
+@pytest.fixture
+def finished_store(tmp_path: Path, stub_evaluator: None) -> Path:
+    store = tmp_path / "run.sqlite"
+    result = _run("search", "standard", "--algo", "random", "-n", "6", "--store", str(store))
+    assert result.exit_code == 0
+    return store
+
+
+def test_results_summary(finished_store: Path) -> None:
+    result = _run("results", str(finished_store))
+    assert "6 iterations" in result.output and "best" in result.output
+
+
+def test_csv_export_has_the_original_columns_first(finished_store: Path) -> None:
+    result = _run("results", str(finished_store), "--csv")
+    rows = list(csv.reader(io.StringIO(result.output)))
+    assert rows[0][:4] == ["iteration", "rule_seq", "opt_seed", "result"]
+    assert rows[0][4:] == ["design_hash", "valid", "reason", "wall_time", "worker"]
+    assert rows[1][1].startswith("[0, ")
+
+
+def test_csv_round_trip_through_import(finished_store: Path, tmp_path: Path) -> None:
+    out = tmp_path / "log.csv"
+    _run("results", str(finished_store), "--csv", "-o", str(out))
+    imported = tmp_path / "imported.sqlite"
+    result = _run("results", "import", str(out), "--grammar", "standard", "-o", str(imported))
+    assert result.exit_code == 0 and "imported" in result.output
+    with Store.open(finished_store) as a, Store.open(imported) as b:
+        ra = [
+            (r.iteration, r.rule_indices, r.eval_seed, r.reward, r.design_hash, r.rule_names)
+            for r in a.iter_evaluations()
+        ]
+        rb = [
+            (r.iteration, r.rule_indices, r.eval_seed, r.reward, r.design_hash, r.rule_names)
+            for r in b.iter_evaluations()
+        ]
+    assert ra == rb
+
+
+def test_import_reports_rows_that_do_not_replay(tmp_path: Path) -> None:
+    log = tmp_path / "mcts_2020.csv"
+    log.write_text(
+        "iteration,rule_seq,opt_seed,result\n"
+        '0,"[0, 1, 2]",12,1.5\n'
+        '1,"[5]",13,2.0\n'  # rule 5 cannot apply to the initial graph
+        "2,not-a-list,14,1.0\n"
+    )
+    out = tmp_path / "imported.sqlite"
+    result = CliRunner().invoke(
+        main, ["results", "import", str(log), "--grammar", "standard", "-o", str(out)]
+    )
+    assert result.exit_code == 0
+    assert f"{log}:3:" in result.output and f"{log}:4:" in result.output
+    with Store.open(out) as s:
+        (row,) = s.iter_evaluations()
+    assert (row.rule_indices, row.eval_seed, row.reward) == ((0, 1, 2), 12, 1.5)
+
+
+def test_best_writes_loadable_design_files(finished_store: Path, tmp_path: Path) -> None:
+    from rgdsl.derive.designfile import load_design
+    from rgdsl.lang import load_grammar
+
+    out = tmp_path / "best"
+    result = _run("best", str(finished_store), "-k", "2", "-o", str(out))
+    assert result.exit_code == 0
+    files = sorted(out.glob("*.json"))
+    assert len(files) == 2
+    design = load_design(files[0], load_grammar("standard"), require_complete=True)
+    assert design is not None
+
+
+def test_plot_writes_a_png(finished_store: Path, tmp_path: Path) -> None:
+    out = tmp_path / "curve.png"
+    result = _run("plot", str(finished_store), "-o", str(out))
+    assert result.exit_code == 0 and out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_corrupt_store_is_a_one_line_error(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.sqlite"
+    bad.write_bytes(b"garbage" * 200)
+    result = CliRunner().invoke(main, ["results", str(bad)])
+    assert result.exit_code == 1 and "corrupt or not SQLite" in result.output
+
+
+def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
+    """MuJoCo + MPPI on the cheapest profile: a real reward comes back and is stored."""
+    pytest.importorskip("mujoco")
+    store = tmp_path / "run.sqlite"
+    result = _run(
+        "search",
+        "standard",
+        "--algo",
+        "random",
+        "-n",
+        "2",
+        "--profile",
+        "tiny",
+        "--seed",
+        "1",
+        "--store",
+        str(store),
+    )
+    assert result.exit_code == 0, result.output
+    with Store.open(store) as s:
+        rows = list(s.iter_evaluations())
+        assert s.meta.evaluator_config["profile"] == "tiny"
+    assert sum(r.valid for r in rows) == 2
+    assert all(r.wall_time > 0 and r.worker.startswith("pid") for r in rows)
+    assert all(r.valid or "collides" in r.reason or r.reason for r in rows)
