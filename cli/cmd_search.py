@@ -5,6 +5,12 @@ and the backend is checkpointed there, so Ctrl-C (or a crash, or SIGKILL) loses 
 running the same command again resumes where it stopped, without repeating an evaluation.
 The evaluator is :func:`rgdsl.exec.evaluate` with the chosen MPPI profile; ``-j N`` runs N
 evaluations at once in worker processes (each with ``cores // N`` MuJoCo threads).
+
+GHS's ε schedule spans its ``num_iterations`` (default 2000, the paper's run length), not
+``-n``: a short run stays exploratory. ``--option num_iterations=N`` makes ε decay over N
+iterations, as the original's ``--num-iterations`` does; decaying within a few dozen
+iterations makes the barely trained network greedy, and its greedy derivations rarely finish
+within the depth limit, so candidates are regenerated many times (slow, as in the original).
 """
 
 from __future__ import annotations
@@ -208,8 +214,6 @@ def search(
     name = backend_name or algo
     cls = get_backend(name)
     values = parse_options(options, cls.Config)
-    if name == "ghs":
-        values.setdefault("num_iterations", iterations)  # the ε schedule spans this run
     config = cls.config_from_dict(values)
     g = _grammar(grammar)
     space = GrammarSpace(g, max_depth=depth)

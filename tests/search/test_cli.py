@@ -38,7 +38,7 @@ def test_help(command: str) -> None:
 @pytest.mark.parametrize("algo", ["random", "mcts", "ghs"])
 def test_search_writes_a_store(tmp_path: Path, stub_evaluator: None, algo: str) -> None:
     store = tmp_path / "run.sqlite"
-    # ε kept at 1: a 3-iteration schedule would make an untrained net greedy at once
+    # keep ε at 1 so the three iterations stay cheap and exploratory
     ghs = ["num_samples=2", "opt_iter=2", "eps_end=1.0", "eps_sample_end=1.0"]
     options = [x for o in ghs for x in ("--option", o)] if algo == "ghs" else []
     result = _run(
