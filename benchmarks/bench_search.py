@@ -28,8 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from rgdsl.cli.cmd_search import SimEvaluator
+
 from rgdsl.lang import load_grammar
 from rgdsl.search import GrammarSpace, get_backend, run_search
 from rgdsl.store import SearchMeta, Store
@@ -69,13 +69,26 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
     timed = Timed(backend)
     evaluator = SimEvaluator(args.terrain, args.profile, nthread=1)
     meta = SearchMeta(
-        grammar.name, grammar.content_hash, "", args.terrain, {"profile": args.profile},
-        backend.config_dict(), algo, seed,
+        grammar.name,
+        grammar.content_hash,
+        "",
+        args.terrain,
+        {"profile": args.profile},
+        backend.config_dict(),
+        algo,
+        seed,
     )
     start = time.perf_counter()
     with Store.create(folder / f"{algo}-{seed}.sqlite", meta) as store:
-        run_search(backend, space, evaluator, store, iterations=args.budget, seed=seed,
-                   checkpoint_every=10**9)
+        run_search(
+            backend,
+            space,
+            evaluator,
+            store,
+            iterations=args.budget,
+            seed=seed,
+            checkpoint_every=10**9,
+        )
         rows = list(store.iter_evaluations())
     wall = time.perf_counter() - start
     valid = [r for r in rows if r.valid]
@@ -105,8 +118,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--budget", type=int, default=20, help="iterations per run")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--algos", nargs="+", default=["ghs", "mcts", "random"])
-    parser.add_argument("--ghs-schedule", type=int, default=2000,
-                        help="GHS num_iterations (the ε schedule length; paper: 2000)")
+    parser.add_argument(
+        "--ghs-schedule",
+        type=int,
+        default=2000,
+        help="GHS num_iterations (the ε schedule length; paper: 2000)",
+    )
     parser.add_argument("--plot", type=Path, default=Path("benchmarks/bench_search.png"))
     args = parser.parse_args(argv)
 
@@ -116,13 +133,21 @@ def main(argv: list[str] | None = None) -> int:
             for seed in args.seeds:
                 r = run_one(algo, seed, args, Path(tmp))
                 results.append(r)
-                print(f"  {algo:<6} seed {seed}: best {r['best']:.3f} after {r['evaluations']} "
-                      f"evaluations, {r['wall']:.0f} s", file=sys.stderr, flush=True)
+                print(
+                    f"  {algo:<6} seed {seed}: best {r['best']:.3f} after {r['evaluations']} "
+                    f"evaluations, {r['wall']:.0f} s",
+                    file=sys.stderr,
+                    flush=True,
+                )
 
-    print(f"\n{args.grammar} on {args.terrain}, profile {args.profile}, budget {args.budget} "
-          f"iterations, seeds {args.seeds}")
-    head = (f"{'algo':<7}{'best (mean)':>12}{'range':>16}{'evals':>7}{'steps all':>11}"
-            f"{'steps top10%':>14}{'design s/cand':>15}{'learn s/iter':>14}{'wall s':>8}")
+    print(
+        f"\n{args.grammar} on {args.terrain}, profile {args.profile}, budget {args.budget} "
+        f"iterations, seeds {args.seeds}"
+    )
+    head = (
+        f"{'algo':<7}{'best (mean)':>12}{'range':>16}{'evals':>7}{'steps all':>11}"
+        f"{'steps top10%':>14}{'design s/cand':>15}{'learn s/iter':>14}{'wall s':>8}"
+    )
     print(head)
     print("-" * len(head))
     for algo in args.algos:

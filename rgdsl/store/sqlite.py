@@ -172,6 +172,8 @@ class Store:
         evaluator or search configuration, backend, seed or batch size).
         """
         path = Path(path)
+        if path.exists() and path.stat().st_size == 0:
+            path.unlink()  # a create() killed before its first commit left an empty file
         if not path.exists():
             return cls.create(path, meta), False
         store = cls.open(path, write=True)
