@@ -63,7 +63,10 @@ class GHSConfig:
     max_candidate_tries: int = 1000
     dtype: str = "float64"
     num_threads: int = 1
-    feature_cache: int = 50_000
+    #: GNN inputs kept in memory (about 10 kB each for standard-grammar designs)
+    feature_cache: int = 20_000
+    #: states whose children are kept (each holds every next design graph)
+    transition_cache: int = 1_000
 
 
 def epsilon_schedule(i: int, n: int, start: float, end: float, decay: float) -> float:
@@ -179,7 +182,7 @@ class GHSSearch(SearchBackend):
             return hit[1]
         nexts = [self.space.step(state, a) for a in self.space.actions(state)]
         self._transitions[state.key] = (state.rules, nexts)
-        if len(self._transitions) > self.config.feature_cache:
+        if len(self._transitions) > self.config.transition_cache:
             self._transitions.popitem(last=False)
         return nexts
 
