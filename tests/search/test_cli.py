@@ -59,6 +59,11 @@ def test_search_writes_a_store(tmp_path: Path, stub_evaluator: None, algo: str) 
     with Store.open(store) as s:
         assert s.meta.backend == algo and s.meta.grammar_name == "standard"
         assert s.count_evaluations() >= 3
+        assert len(list(s.iter_training())) == (3 if algo == "ghs" else 0)
+    if algo == "ghs":  # the plot gains the learning panel
+        out = tmp_path / "curve.png"
+        assert _run("plot", str(store), "-o", str(out)).exit_code == 0
+        assert out.stat().st_size > 0
 
 
 def test_running_again_resumes_and_extends(tmp_path: Path, stub_evaluator: None) -> None:
