@@ -172,8 +172,8 @@ class Store:
         evaluator or search configuration, backend, seed or batch size).
         """
         path = Path(path)
-        if path.exists() and path.stat().st_size == 0:
-            path.unlink()  # a create() killed before its first commit left an empty file
+        if path.exists() and _is_blank(path):
+            path.unlink()  # a create() killed before its first commit left a blank file
         if not path.exists():
             return cls.create(path, meta), False
         store = cls.open(path, write=True)
@@ -322,6 +322,20 @@ class _Transaction:
                 self.conn.execute("ROLLBACK")
         except sqlite3.DatabaseError as err:
             raise _wrap(self.path, err) from err
+
+
+def _is_blank(path: Path) -> bool:
+    """True for an empty file or an SQLite database without a single table."""
+    if path.stat().st_size == 0:
+        return True
+    try:
+        conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        try:
+            return conn.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()[0] == 0
+        finally:
+            conn.close()
+    except sqlite3.DatabaseError:
+        return False
 
 
 def _record(row: tuple[Any, ...]) -> EvaluationRecord:

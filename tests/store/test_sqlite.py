@@ -131,3 +131,11 @@ def test_find_cached_matches_design_and_seed(tmp_path: Path) -> None:
         store.add_evaluation(_rec(3))
         assert store.find_cached("h3", 7).eval_index == 3
         assert store.find_cached("h3", 8) is None
+
+
+def test_a_blank_file_left_by_an_interrupted_create_is_recreated(tmp_path: Path) -> None:
+    path = tmp_path / "r.sqlite"
+    sqlite3.connect(path).execute("PRAGMA journal_mode=WAL").fetchone()
+    store, resumed = Store.open_or_create(path, _meta())
+    with store:
+        assert not resumed and store.count_evaluations() == 0
