@@ -165,6 +165,8 @@ def test_parallel_workers_give_the_same_search_as_serial_batches(space, new_stor
     parallel = new_store(backend, batch=2, name="parallel.sqlite")
     run_search(backend, space, toy_reward, parallel, iterations=6, seed=0, workers=2)
     assert _rows(parallel) == _rows(serial)
+    assert [r.iteration for r in parallel.iter_evaluations()] == list(range(6))
+    assert [t.iteration for t in parallel.iter_training()] == list(range(6))
     assert len({r.worker for r in parallel.iter_evaluations()}) >= 1
 
 
