@@ -264,3 +264,28 @@ def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
     assert sum(r.valid for r in rows) == 2
     assert all(r.wall_time > 0 and r.worker.startswith("pid") for r in rows)
     assert all(r.valid or "collides" in r.reason or r.reason for r in rows)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", ["mcts", "ghs"])
+def test_end_to_end_search_of_every_backend_with_two_workers(tmp_path: Path, algo: str) -> None:
+    pytest.importorskip("mujoco")
+    store = tmp_path / "run.sqlite"
+    result = _run(
+        "search",
+        "standard",
+        "--algo",
+        algo,
+        "-n",
+        "4",
+        "-j",
+        "2",
+        "--profile",
+        "tiny",
+        "--store",
+        str(store),
+    )
+    assert result.exit_code == 0, result.output
+    with Store.open(store) as s:
+        rows = list(s.iter_evaluations())
+    assert len({r.worker for r in rows}) >= 1 and any(r.valid for r in rows)
