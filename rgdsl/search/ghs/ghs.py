@@ -77,7 +77,7 @@ def epsilon_schedule(i: int, n: int, start: float, end: float, decay: float) -> 
     >>> round(epsilon_schedule(0, 2000, 1.0, 0.1, 0.3), 6)
     1.0
     >>> round(epsilon_schedule(600, 2000, 1.0, 0.1, 0.3), 6)  # i/N = decay: 0.1 + 0.9/e
-    0.43109
+    0.431091
     """
     return end + (start - end) * math.exp(-(i / n) / decay)
 
