@@ -289,3 +289,20 @@ def test_end_to_end_search_of_every_backend_with_two_workers(tmp_path: Path, alg
     with Store.open(store) as s:
         rows = list(s.iter_evaluations())
     assert len({r.worker for r in rows}) >= 1 and any(r.valid for r in rows)
+
+
+def test_import_an_original_log_against_the_original_grammar(
+    tmp_path: Path, original_grammars: Path
+) -> None:
+    """The FrozenLake README sequence (original-semantics §1.11) replays in grammar_apr30."""
+    log = tmp_path / "mcts_flat.csv"
+    seq = "[0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]"
+    log.write_text(f'iteration,rule_seq,opt_seed,result\n0,"{seq}",7,5.25\n1,"[0, 1]",8,None\n')
+    out = tmp_path / "imported.sqlite"
+    grammar = str(original_grammars / "grammar_apr30.dot")
+    result = _run("results", "import", str(log), "--grammar", grammar, "-o", str(out))
+    assert result.exit_code == 0 and "imported 2 evaluations" in result.output
+    with Store.open(out) as s:
+        first, second = s.iter_evaluations()
+    assert first.reward == 5.25 and len(first.rule_indices) == 25
+    assert second.reward is None and not second.valid
