@@ -232,6 +232,11 @@ def run_search(
             f"{store.path}: the search was run with -j {store.meta.batch}; resume it with the "
             f"same -j (the batch size changes the proposal order)"
         )
+    if store.meta.seed != seed or store.meta.backend != backend.name:
+        raise StoreError(
+            f"{store.path}: the store holds a {store.meta.backend!r} search with seed "
+            f"{store.meta.seed}, not {backend.name!r} with seed {seed}"
+        )
     driver = _Driver(backend, space, evaluate, store, seed=seed, batch=workers)
     own_executor = executor is None
     if executor is None:
