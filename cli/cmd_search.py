@@ -133,7 +133,13 @@ def _version() -> str:
     help="Search backend (any installed rgdsl.search_backends name also works via --backend).",
 )
 @click.option("--backend", "backend_name", default=None, help="A plug-in backend by name.")
-@click.option("-n", "--iterations", type=click.IntRange(min=1), required=True)
+@click.option(
+    "-n",
+    "--iterations",
+    type=click.IntRange(min=1),
+    required=True,
+    help="Iterations to run (random/MCTS: valid results; GHS: evaluations).",
+)
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option(
     "-j",
@@ -207,7 +213,11 @@ def search(
     checkpoint_every: int | None,
     executor: str,
 ) -> None:
-    """Search GRAMMAR's designs for the best robot on --terrain."""
+    """Search GRAMMAR's designs for the best robot on --terrain.
+
+    Every evaluation is saved in --store the moment it finishes; run the same command again
+    to resume after Ctrl-C or a crash.
+    """
     from rgdsl.search import GrammarSpace, get_backend, run_search
     from rgdsl.store import SearchMeta, Store
 
