@@ -70,6 +70,9 @@ Poly = list[dict[int, int]]
 
 _CTX = "__context__"
 
+#: Give up (the neighbourhoods of some nonterminal grow without bound) beyond this many types.
+MAX_HOLE_TYPES = 5_000
+
 
 class NotDecomposableError(ConfigError):
     """The grammar is outside the class the generating-polynomial count handles."""
@@ -307,10 +310,11 @@ class _Solver:
     # -- choices of deferred symbols
     def edge_choices(self, label: EdgeLabel) -> int:
         s = label.symbol
+        assert s is not None
         if s not in self._edge_choices:
-            keys = {edge_key(r.rhs_edges[0].label) for r in self.a.deferred_edges[s]}  # type: ignore[arg-type]
-            self._edge_choices[s] = len(keys)  # type: ignore[index]
-        return self._edge_choices[s]  # type: ignore[index]
+            labels = [r.rhs_edges[0].label for r in self.a.deferred_edges[s]]
+            self._edge_choices[s] = len({edge_key(lab) for lab in labels if lab is not None})
+        return self._edge_choices[s]
 
     def node_choices(self, label: NodeLabel) -> int:
         key = node_key(label)
@@ -433,6 +437,10 @@ class _Solver:
 
     def _register(self, key: tuple, local: nx.MultiDiGraph | NodeLabel) -> tuple:
         if key not in self.types:
+            if len(self.types) >= MAX_HOLE_TYPES:
+                raise _refuse(
+                    self.a.grammar, None, f"has more than {MAX_HOLE_TYPES} local situations"
+                )
             self.types[key] = local
             self.outcomes[key] = []
             self._pending.append(key)
@@ -460,6 +468,18 @@ class _Solver:
                 if form in seen:
                     continue  # the same local outcome twice: the same designs
                 seen.add(form)
+                if key[0] == "node":
+                    # the local graph lacks X's edges: X may only stay edge-blind
+                    lab = H.nodes[0]["label"]
+                    if not lab.is_terminal and not (
+                        lab.symbol in self.a.node_only or lab.symbol in self.a.deferred_nodes
+                    ):
+                        raise _refuse(
+                            self.a.grammar,
+                            rule,
+                            f"turns {symbol!r} in place into {lab.symbol!r}, whose rules "
+                            "depend on its edges",
+                        )
                 self.outcomes[key].append(
                     self.decompose(H, f"after {rule.name!r}", inherited=recreated)
                 )
