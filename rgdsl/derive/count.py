@@ -24,11 +24,16 @@ Two action models:
 
 Cost grows with the number of distinct states within the budget. For the standard grammar
 that is about ×3.5 per step (1,664 states at 8 steps, 5,289 at 9, 20,886 at 10: 2 s, 5 s and
-30 s on one core), so budgets up to ~12 steps are practical; the full 40-step space holds on
-the order of 10^13 designs (one 12-link leg alone has 12^12 variants) and no state-by-state
-method can reach it. The naive walk over derivations is far worse (4,009,245 derivations for
-7 steps against 481 states). :func:`iter_derivations` is that naive reference (every
-derivation, no merging), used to cross-check the count for small budgets.
+30 s on one core), so budgets up to ~12 steps are practical; the full 40-step space holds
+300,239,975,158,033 designs and no state-by-state method can reach it. The naive walk over
+derivations is far worse (4,009,245 derivations for 7 steps against 481 states).
+:func:`iter_derivations` is that naive reference (every derivation, no merging), used to
+cross-check the count for small budgets.
+
+For large budgets use :func:`rgdsl.derive.count_dp.count_designs_dp` (generating polynomials
+over derivation trees, milliseconds at 40 steps; ``rgc count``'s default). This module stays
+the exact reference it is checked against, and the only method for ``mode="first"`` and for
+grammars outside the DP's class (docs/count.md).
 """
 
 from __future__ import annotations
