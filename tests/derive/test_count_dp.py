@@ -56,6 +56,65 @@ def test_standard_forty_steps_follow_the_step_accounting() -> None:
     assert result.count == sum(16**m for m in range(13)) == 300_239_975_158_033
 
 
+def _series(
+    link_types: int,
+    limb_joints: int,
+    *,
+    wheel: bool = False,
+    asym: bool = False,
+    ends: bool = False,
+) -> list[int]:
+    """The shipped grammars' counts by minimal steps, from their rules worked out by hand."""
+    n = 40
+
+    def mul(a: list[int], b: list[int]) -> list[int]:
+        out = [0] * (n + 1)
+        for i, x in enumerate(a):
+            for j in range(n + 1 - i):
+                out[i + j] += x * b[j]
+        return out
+
+    def add(*ps: list[int]) -> list[int]:
+        return [sum(t) for t in zip(*ps, strict=True)]
+
+    def mono(c: int, k: int) -> list[int]:
+        return [c if i == k else 0 for i in range(n + 1)]
+
+    def fix(f) -> list[int]:
+        p = [0] * (n + 1)
+        for _ in range(n + 1):
+            p = f(p)
+        return p
+
+    c = link_types * limb_joints
+    # a limb ends (end_limb, or also end_limb_with_wheel) or grows a link and a joint
+    limb = fix(lambda p: add(mono(2 if wheel else 1, 1), mul(mono(c, 3), p)))
+    leg = mul(mono(c, 2), limb)  # the first limb_link and limb_joint, then the limb
+    if asym:
+        leg = mul(leg, leg)  # left and right chains derive independently
+    body = add(mono(1, 1), mul(mono(1, 1), leg))  # without or with legs
+    # end_head / end_tail; headtail can grow a limb there instead
+    end = add(mono(1, 1), mul(mono(1, 1), leg)) if ends else mono(1, 1)
+    # append_body moves the tail's incoming joint onto the new segment: 4 body joints
+    tail = fix(lambda p: add(end, mul(mul(mono(4, 2), body), p)))
+    return mul(mul(mono(1, 1), end), mul(body, tail))  # make_robot, head, first body, tail
+
+
+@pytest.mark.parametrize(
+    ("name", "expected"),
+    [
+        ("standard", _series(2, 6)),
+        ("simple", _series(1, 5)),
+        ("asymmetric", _series(2, 6, asym=True)),
+        ("wheel", _series(2, 6, wheel=True)),
+        ("headtail", _series(2, 6, ends=True)),
+    ],
+)
+def test_forty_step_counts_equal_the_hand_derived_series(name: str, expected: list[int]) -> None:
+    result = dp(shipped(name), 40)
+    assert [result.by_steps.get(k, 0) for k in range(41)] == expected
+
+
 def test_count_within_a_smaller_budget_is_the_smaller_count() -> None:
     grammar = shipped("wheel")
     assert dp(grammar, 40).count_within(19) == dp(grammar, 19).count
