@@ -222,3 +222,21 @@ def test_shipped_counts_equal_the_state_search_slow(name: str, n: int) -> None:
 def test_mixed_costs_equal_the_state_search_slow(n: int) -> None:
     grammar = grammar_from(MIXED)
     assert dp(grammar, n).by_steps == count_designs(grammar, n).by_steps
+
+
+@pytest.mark.parametrize(
+    ("dot", "name"),
+    [
+        ("grammar_apr30", "standard"),
+        ("grammar_apr24", "standard"),
+        ("grammar_apr30_asym", "asymmetric"),
+        ("grammar_apr30_wheel", "wheel"),
+        ("grammar_jan21", "headtail"),
+    ],
+)
+def test_original_grammars_count_like_their_shipped_ports(original_grammars, dot, name) -> None:
+    # apr24 re-creates nodes instead of relabelling them in place: the same language
+    dot_import = pytest.importorskip("rgdsl.lang.dot_import")
+    grammar = dot_import.load_dot(original_grammars / f"{dot}.dot")
+    result = count_designs_dp(grammar, 40, verify_steps=7)
+    assert result.by_steps == dp(shipped(name), 40).by_steps
