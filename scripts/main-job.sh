@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 python3 -m venv .venv
 .venv/bin/pip install -q .
 mkdir -p out
-.venv/bin/rgc search standard --terrain flat --algo ghs -n "${ITERATIONS:-12}" --profile quick \
+.venv/bin/rgc search standard --terrain flat --algo ghs -n "${ITERATIONS:-24}" --profile quick \
   --seed 0 --store out/run.sqlite
 .venv/bin/rgc best out/run.sqlite -k 3 -o out/best
 .venv/bin/rgc plot out/run.sqlite -o out/curve.png
