@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+from rgdsl.robot.quaternion import Quat, Vec3, quat_conj, quat_mul, quat_rotate
+
 __all__ = [
     "BULLET_TO_MUJOCO",
     "ROOT_QUAT",
@@ -29,9 +31,6 @@ __all__ = [
     "quat_rotate",
     "transform_compose",
 ]
-
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
 
 _H = math.sqrt(0.5)
 
@@ -46,30 +45,6 @@ ROOT_QUAT: Quat = (0.0, 0.0, _H, _H)
 def bullet_to_mujoco(v: Vec3) -> Vec3:
     """A point or direction of the original's y-up world in MuJoCo's z-up world."""
     return (v[0], -v[2], v[1])
-
-
-def quat_mul(a: Quat, b: Quat) -> Quat:
-    """Hamilton product ``a * b`` (apply ``b`` first, then ``a``)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    )
-
-
-def quat_conj(q: Quat) -> Quat:
-    """Conjugate (the inverse of a unit quaternion)."""
-    return (q[0], -q[1], -q[2], -q[3])
-
-
-def quat_rotate(q: Quat, v: Vec3) -> Vec3:
-    """Rotate the vector ``v`` by the unit quaternion ``q``."""
-    w, x, y, z = quat_mul(quat_mul(q, (0.0, v[0], v[1], v[2])), quat_conj(q))
-    del w
-    return (x, y, z)
 
 
 def transform_compose(pos_a: Vec3, quat_a: Quat, pos_b: Vec3, quat_b: Quat) -> tuple[Vec3, Quat]:

@@ -30,6 +30,8 @@ from typing import Any
 
 import numpy as np
 
+from rgdsl.robot.quaternion import Quat, Vec3, quat_conj, quat_mul, quat_rotate
+
 __all__ = ["CONTROL_MODES", "FEATURE_BASE_WIDTH", "JOINT_TYPES", "SHAPES", "robot_features"]
 
 JOINT_TYPES = ("none", "free", "hinge", "fixed")
@@ -37,32 +39,6 @@ SHAPES = ("none", "capsule", "cylinder")
 CONTROL_MODES = ("position", "velocity")
 #: columns before the label one-hot
 FEATURE_BASE_WIDTH = 34
-
-
-Quat = tuple[float, float, float, float]
-Vec3 = tuple[float, float, float]
-
-
-def quat_mul(a: Sequence[float], b: Sequence[float]) -> Quat:
-    """Hamilton product of quaternions (w, x, y, z); plain floats (this runs per link)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    )
-
-
-def quat_conj(q: Sequence[float]) -> Quat:
-    return (q[0], -q[1], -q[2], -q[3])
-
-
-def quat_rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
-    """Rotate vector ``v`` by unit quaternion ``q``."""
-    _w, x, y, z = quat_mul(quat_mul(q, (0.0, v[0], v[1], v[2])), quat_conj(q))
-    return (x, y, z)
 
 
 def _one_hot(value: str, choices: Sequence[str], what: str) -> list[float]:
