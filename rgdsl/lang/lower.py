@@ -387,24 +387,29 @@ class _Lowering:
             return False, None
         return True, text
 
+    def _component_label(self, name: ast.Name, kind: str) -> ComponentType | None:
+        """The component type ``NAME`` names, if it is one of ``kind`` (``link``/``joint``)."""
+        decl = self.type_decls[name.text]
+        if decl.kind != kind:
+            other, needs = ("joint", "a node") if kind == "link" else ("link", "an edge")
+            self.error(
+                "RG213",
+                f"'{name.text}' is a {other} type, but {needs} needs a {kind} type or "
+                f"{'node' if kind == 'link' else 'edge'} symbol",
+                name.span,
+            )
+            return None
+        self.used_types.add(name.text)
+        return self.component(name.text)
+
     def node_label(self, name: ast.Name) -> NodeLabel | None:
         """The label ``n: NAME`` gives a right-hand node (a symbol or a link type)."""
-        text = name.text
-        if text in self.type_decls:
-            decl = self.type_decls[text]
-            if decl.kind != "link":
-                self.error(
-                    "RG213",
-                    f"'{text}' is a joint type, but a node needs a link type or node symbol",
-                    name.span,
-                )
-                return None
-            self.used_types.add(text)
-            comp = self.component(text)
+        if name.text in self.type_decls:
+            comp = self._component_label(name, "link")
             if comp is None:
                 return None
             assert isinstance(comp.attrs, LinkAttrs)
-            return NodeLabel(comp.symbol, comp.attrs, type_name=text)
+            return NodeLabel(comp.symbol, comp.attrs, type_name=name.text)
         ok, sym = self.pattern_symbol(name, "node", label=True)
         if not ok or sym is None:
             return None
@@ -412,22 +417,12 @@ class _Lowering:
 
     def edge_label(self, name: ast.Name) -> EdgeLabel | None:
         """The label ``a -> b: NAME`` gives a right-hand edge (a symbol or a joint type)."""
-        text = name.text
-        if text in self.type_decls:
-            decl = self.type_decls[text]
-            if decl.kind != "joint":
-                self.error(
-                    "RG213",
-                    f"'{text}' is a link type, but an edge needs a joint type or edge symbol",
-                    name.span,
-                )
-                return None
-            self.used_types.add(text)
-            comp = self.component(text)
+        if name.text in self.type_decls:
+            comp = self._component_label(name, "joint")
             if comp is None:
                 return None
             assert isinstance(comp.attrs, JointAttrs)
-            return EdgeLabel(comp.symbol, comp.attrs, type_name=text)
+            return EdgeLabel(comp.symbol, comp.attrs, type_name=name.text)
         ok, sym = self.pattern_symbol(name, "edge", label=True)
         if not ok or sym is None:
             return None
