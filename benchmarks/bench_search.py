@@ -21,9 +21,11 @@ short budget GHS is still exploring (ε ≈ 1): the comparison shows early behav
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -79,7 +81,9 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
         seed,
     )
     start = time.perf_counter()
-    with Store.create(folder / f"{algo}-{seed}.sqlite", meta) as store:
+    store, _ = Store.open_or_create(folder / f"{algo}-{seed}.sqlite", meta)
+    with store:
+        # a killed benchmark resumes from its stores: finished evaluations are served, not rerun
         run_search(
             backend,
             space,
@@ -87,7 +91,7 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
             store,
             iterations=args.budget,
             seed=seed,
-            checkpoint_every=10**9,
+            checkpoint_every=10,
         )
         rows = list(store.iter_evaluations())
     wall = time.perf_counter() - start
@@ -99,7 +103,7 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
         "algo": algo,
         "seed": seed,
         "best": float(curve[-1]) if len(curve) else float("nan"),
-        "curve": curve,
+        "curve": [float(v) for v in curve],
         "evaluations": len(rows),
         "steps_all": float(np.mean([len(r.rule_indices) for r in rows])) if rows else 0.0,
         "steps_best": float(np.mean([len(r.rule_indices) for r in top])) if top else 0.0,
@@ -107,7 +111,28 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
         "learn_per_iteration": float(np.mean(timed.learn)) if timed.learn else 0.0,
         "sim_time": float(sum(r.wall_time for r in rows)),
         "wall": wall,
+        "settings": _settings(args, algo),
     }
+
+
+def _settings(args: argparse.Namespace, algo: str) -> dict[str, Any]:
+    """What a saved run must match to be reused."""
+    out = {k: getattr(args, k) for k in ("grammar", "terrain", "profile", "budget")}
+    if algo == "ghs":
+        out["ghs_schedule"] = args.ghs_schedule
+    return out
+
+
+def cached_or_run(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dict[str, Any]:
+    """A finished run's saved summary when its settings match, else run (or resume) it."""
+    summary = folder / f"{algo}-{seed}.json"
+    if summary.exists():
+        saved = json.loads(summary.read_text())
+        if saved.get("settings") == _settings(args, algo):
+            return saved
+    result = run_one(algo, seed, args, folder)
+    summary.write_text(json.dumps(result))
+    return result
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -125,17 +150,31 @@ def main(argv: list[str] | None = None) -> int:
         help="GHS num_iterations (the ε schedule length; paper: 2000)",
     )
     parser.add_argument("--plot", type=Path, default=Path("benchmarks/bench_search.png"))
+    parser.add_argument(
+        "--jobs", type=int, default=1, help="runs at once (each evaluates on one thread)"
+    )
+    parser.add_argument(
+        "--results",
+        type=Path,
+        default=None,
+        help="keep each run's store and summary here: a rerun reuses finished runs and "
+        "resumes killed ones (default: a temporary folder)",
+    )
     args = parser.parse_args(argv)
 
-    results = []
     with tempfile.TemporaryDirectory() as tmp:
-        for algo in args.algos:
-            for seed in args.seeds:
-                r = run_one(algo, seed, args, Path(tmp))
+        folder = args.results or Path(tmp)
+        folder.mkdir(parents=True, exist_ok=True)
+        runs = [(algo, seed) for algo in args.algos for seed in args.seeds]
+        with ProcessPoolExecutor(max(1, args.jobs)) as pool:
+            futures = [pool.submit(cached_or_run, a, s, args, folder) for a, s in runs]
+            results = []
+            for future in futures:
+                r = future.result()
                 results.append(r)
                 print(
-                    f"  {algo:<6} seed {seed}: best {r['best']:.3f} after {r['evaluations']} "
-                    f"evaluations, {r['wall']:.0f} s",
+                    f"  {r['algo']:<6} seed {r['seed']}: best {r['best']:.3f} after "
+                    f"{r['evaluations']} evaluations, {r['wall']:.0f} s",
                     file=sys.stderr,
                     flush=True,
                 )
@@ -176,7 +215,7 @@ def _plot(results: list[dict[str, Any]], args: argparse.Namespace) -> None:
 
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for algo in args.algos:
-        curves = [r["curve"] for r in results if r["algo"] == algo and len(r["curve"])]
+        curves = [np.asarray(r["curve"]) for r in results if r["algo"] == algo and r["curve"]]
         if not curves:
             continue
         n = min(len(c) for c in curves)

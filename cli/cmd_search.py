@@ -192,10 +192,10 @@ def _version() -> str:
 )
 @click.option(
     "--executor",
-    type=click.Choice(["process", "ray"]),
     default="process",
     show_default=True,
-    help="Where parallel evaluations run.",
+    help="Where evaluations run: an rgdsl.executors plug-in (process, ray, ...). "
+    "With ray and RAY_ADDRESS set, evaluations go to that Ray cluster.",
 )
 def search(
     grammar: str,
@@ -246,12 +246,16 @@ def search(
     if store_path is None:
         stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
         store_path = Path(f"search-{name}-{stamp}.sqlite")
-    store, resumed = Store.open_or_create(store_path, meta)
+    pool = _executor(executor, jobs)
+    try:
+        store, resumed = Store.open_or_create(store_path, meta)
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
     verb = "resuming" if resumed else "starting"
     click.echo(
         f"{verb} {name} search of {g.name!r} on {terrain!r}; results in {store_path}", err=True
     )
-    pool = _executor(executor, jobs)
     try:
         with store, _Display(iterations) as display:
             summary = run_search(
@@ -274,8 +278,7 @@ def search(
         )
         sys.exit(130)
     finally:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        pool.shutdown(wait=False, cancel_futures=True)
     best = "none valid" if summary.best_reward is None else f"{summary.best_reward:.4f}"
     click.echo(
         f"{summary.iterations_done} iterations, {summary.evaluations} evaluations "
@@ -299,38 +302,10 @@ def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
 
 
 def _executor(kind: str, jobs: int) -> Any:
-    """None (run_search's default: serial or a process pool) or a Ray-backed executor."""
-    if kind == "process":
-        return None
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        raise ConfigError(
-            "--executor ray needs Ray, which is not installed. Install it with "
-            "`pip install 'rgdsl[ray]'`, or use the default --executor process."
-        ) from None
-    return _RayExecutor(jobs)  # pragma: no cover - Ray is an optional extra
+    """The executor plug-in ``kind`` for ``jobs`` evaluations at once."""
+    from rgdsl.search.executors import get_executor
 
-
-def _call(fn: Any, *args: Any) -> Any:  # pragma: no cover - runs in a Ray worker
-    return fn(*args)
-
-
-class _RayExecutor:  # pragma: no cover - exercised only where Ray is installed
-    """A minimal ``concurrent.futures``-style executor over Ray tasks (``ObjectRef.future()``)."""
-
-    def __init__(self, jobs: int) -> None:
-        import ray
-
-        if not ray.is_initialized():
-            ray.init(num_cpus=jobs, include_dashboard=False)
-        self._remote = ray.remote(num_cpus=1)(_call)
-
-    def submit(self, fn: Any, /, *args: Any) -> Any:
-        return self._remote.remote(fn, *args).future()
-
-    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
-        pass
+    return get_executor(kind)(jobs)
 
 
 class _Display:

@@ -5,7 +5,8 @@ party would use, so built-ins and plug-ins are found the same way. Discovery is 
 imported until :func:`load`), and a plug-in may not silently replace another of the same name:
 search results must stay reproducible, so a duplicate name is an error naming both providers.
 
-Groups: ``rgdsl.search_backends``, ``rgdsl.controllers``, ``rgdsl.commands``.
+Groups: ``rgdsl.search_backends``, ``rgdsl.controllers``, ``rgdsl.executors``,
+``rgdsl.commands``.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ _KIND = {
     "rgdsl.search_backends": "search backend",
     "rgdsl.controllers": "controller",
     "rgdsl.commands": "command",
+    "rgdsl.executors": "executor",
 }
 
 

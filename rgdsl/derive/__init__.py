@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.bounds import CompletionBound
 from rgdsl.derive.count import CountResult, count_designs
 from rgdsl.derive.derivation import (
     Derivation,
@@ -41,6 +42,7 @@ from rgdsl.diag import DeriveError, NoMatchError
 
 __all__ = [
     "HASH_VERSION",
+    "CompletionBound",
     "ComponentType",
     "CountResult",
     "Derivation",

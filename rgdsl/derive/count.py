@@ -45,6 +45,7 @@ from typing import Literal
 import networkx as nx
 
 from rgdsl.derive.apply import apply_rule
+from rgdsl.derive.bounds import CompletionBound
 from rgdsl.derive.derivation import Step
 from rgdsl.derive.design import initial_graph, is_complete, ordered_edges
 from rgdsl.derive.grammar import Grammar
@@ -82,31 +83,6 @@ def ordered_key(G: nx.MultiDiGraph) -> str:
     nodes = ";".join(node_key(G.nodes[v]["label"]) for v in range(len(G)))
     edges = ";".join(f"{u}>{v}:{edge_key(lab)}" for u, v, _, lab in ordered_edges(G))
     return nodes + "||" + edges
-
-
-def _per_step(grammar: Grammar) -> int:
-    """Most nonterminal nodes one rule application can relabel or delete."""
-    terminal = {s.name for s in grammar.symbols if s.kind == "node" and s.terminal}
-    best = 0
-    for rule in grammar.rules:
-        relabelled = {n.lhs_index for n in rule.rhs_nodes if n.lhs_index is not None and n.label}
-        k = 0
-        for i, p in enumerate(rule.lhs_nodes):
-            if p.symbol is not None and p.symbol in terminal:
-                continue
-            if i in rule.deleted or i in relabelled:
-                k += 1
-        best = max(best, k)
-    return best
-
-
-def _lower_bound(G: nx.MultiDiGraph, per_step: int) -> float:
-    nt = sum(1 for d in G._node.values() if d["label"].link is None)
-    if nt == 0:
-        return 0 if is_complete(G) else 1
-    if per_step == 0:
-        return float("inf")
-    return -(-nt // per_step)
 
 
 class _Seen:
@@ -175,7 +151,7 @@ def count_designs(
     if mode not in ("all", "first"):
         raise ConfigError(f"mode must be 'all' or 'first', not {mode!r}")
     result = CountResult(max_steps, mode)
-    per_step = _per_step(grammar)
+    bound = CompletionBound(grammar)
     seen = _Seen(mode)
     G0 = initial_graph(grammar)
     seen.add(G0)
@@ -202,7 +178,7 @@ def count_designs(
                     f"{max_states} states; lower --max-steps or raise the state limit"
                 )
             for step, H in _successors(grammar, G, mode):
-                if _lower_bound(H, per_step) > remaining or not seen.add(H):
+                if bound(H) > remaining or not seen.add(H):
                     continue
                 path = None if steps is None else (*steps, step)
                 record(H, path, depth + 1)

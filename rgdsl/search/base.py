@@ -27,13 +27,14 @@ import os
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, Future, as_completed
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, ClassVar
 
 import numpy as np
 
 from rgdsl.diag import ConfigError, StoreError
+from rgdsl.search.executors import process_executor
 from rgdsl.search.space import DesignSpace, DesignState
 from rgdsl.store import Checkpoint, EvaluationRecord, Store, TrainingRecord
 
@@ -193,18 +194,6 @@ def _run_one(evaluate: Evaluator, state: DesignState, seed: int) -> tuple[Outcom
     return outcome, time.perf_counter() - start, f"pid{os.getpid()}"
 
 
-class _Serial(Executor):
-    """Runs each task at submission (``-j 1``), so nothing needs pickling."""
-
-    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
-        fut: Future = Future()
-        try:
-            fut.set_result(fn(*args, **kwargs))
-        except BaseException as err:
-            fut.set_exception(err)
-        return fut
-
-
 def run_search(
     backend: SearchBackend,
     space: DesignSpace,
@@ -240,7 +229,7 @@ def run_search(
     driver = _Driver(backend, space, evaluate, store, seed=seed, batch=workers)
     own_executor = executor is None
     if executor is None:
-        executor = _Serial() if workers == 1 else ProcessPoolExecutor(max_workers=workers)
+        executor = process_executor(workers)
     start = time.perf_counter()
     batches = 0
     try:

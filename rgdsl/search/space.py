@@ -71,6 +71,9 @@ class DesignSpace(Protocol):
     def is_complete(self, state: DesignState) -> bool:
         """True when the design has no nonterminal left."""
 
+    def min_steps_to_complete(self, state: DesignState) -> float:
+        """A lower bound on the steps that finish ``state`` (never above the truth)."""
+
     def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
         """GNN input ``(x[n, C], adj[n, n])`` for a partial or complete design."""
 
@@ -112,6 +115,7 @@ class GrammarSpace:
         self.max_depth = max_depth
         self.rule_names = tuple(grammar.rule_names)
         self._labels = tuple(grammar.pattern_labels)
+        self._bound = derive.CompletionBound(grammar)
         from rgdsl.search.ghs.features import FEATURE_BASE_WIDTH
 
         self.feature_width = FEATURE_BASE_WIDTH + len(self._labels)
@@ -135,6 +139,9 @@ class GrammarSpace:
 
     def is_complete(self, state: DesignState) -> bool:
         return bool(self._derive.is_complete(state.graph))
+
+    def min_steps_to_complete(self, state: DesignState) -> float:
+        return self._bound(state.graph)
 
     def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
         from rgdsl.robot.build import build_robot

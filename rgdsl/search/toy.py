@@ -62,6 +62,9 @@ class ToySpace:
     def is_complete(self, state: DesignState) -> bool:
         return "S" not in state.graph
 
+    def min_steps_to_complete(self, state: DesignState) -> float:
+        return 1 if "S" in state.graph else 0
+
     def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
         """One node per character (at least one), one-hot, chained in order."""
         text = state.graph or "S"

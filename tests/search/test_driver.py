@@ -149,7 +149,7 @@ def test_resuming_with_another_batch_size_is_refused(space, new_store) -> None:
 def test_parallel_workers_give_the_same_search_as_serial_batches(space, new_store) -> None:
     serial_backend = _backend("ghs", space)
     serial = new_store(serial_backend, batch=2, name="serial.sqlite")
-    from rgdsl.search.base import _Serial
+    from rgdsl.search.executors import SerialExecutor as _Serial
 
     run_search(
         serial_backend,

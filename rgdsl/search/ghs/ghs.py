@@ -15,10 +15,21 @@ One iteration ``i`` of ``N`` (``num_iterations``):
 5. ``opt_iter`` Adam steps, each on ``min(|pool|, batch_size)`` pool states drawn without
    replacement, minimising the MSE between ``V(s)`` and ``V̂[key(s)]``.
 
-Differences from the original, on purpose: states are keyed by the *exact* design hash (the
-original's hash merges some different designs, §6.4), and a design the evaluator rejects
-(self-collision) is scored −2 by step 4 rather than regenerated before evaluation (the evaluator
-sits outside search). Numerics are float64 by default, like the original
+Differences from the original, on purpose:
+
+- A walk never steps to a state that cannot be finished within the depth limit
+  (``prune_unfinishable``, by the admissible bound of :mod:`rgdsl.derive.bounds`); the
+  original takes such steps and regenerates the walk when it ends incomplete. A value network
+  rates partial designs highly (their V̂ is the best of all their descendants), so once ε is
+  small the original's greedy walks run to the depth limit and are regenerated over and over:
+  0.94 s per candidate and five regenerations each on the standard grammar by iteration 25 of
+  a 60-iteration schedule. ``prune_unfinishable=False`` restores the original.
+- States are keyed by the *exact* design hash (the original's hash merges some different
+  designs, §6.4).
+- A design the evaluator rejects (self-collision) is scored −2 by step 4 rather than
+  regenerated before evaluation (the evaluator sits outside search).
+
+Numerics are float64 by default, like the original
 (``torch.set_default_dtype(float64)``); ``dtype="float32"`` is about twice as fast. torch uses
 ``num_threads`` threads (the original: 1), which also keeps runs reproducible.
 """
@@ -61,6 +72,8 @@ class GHSConfig:
     max_nodes: int = 80
     invalid_reward: float = -2.0
     max_candidate_tries: int = 1000
+    #: skip next states that cannot be finished within the depth limit (see the module notes)
+    prune_unfinishable: bool = True
     dtype: str = "float64"
     num_threads: int = 1
     #: GNN inputs kept in memory (about 10 kB each for standard-grammar designs)
@@ -181,6 +194,9 @@ class GHSSearch(SearchBackend):
             self._transitions.move_to_end(state.key)
             return hit[1]
         nexts = [self.space.step(state, a) for a in self.space.actions(state)]
+        if self.config.prune_unfinishable:
+            limit = self.space.max_depth
+            nexts = [n for n in nexts if n.depth + self.space.min_steps_to_complete(n) <= limit]
         self._transitions[state.key] = (state.rules, nexts)
         if len(self._transitions) > self.config.transition_cache:
             self._transitions.popitem(last=False)
