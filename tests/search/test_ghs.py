@@ -158,3 +158,49 @@ def test_padding_does_not_change_a_graphs_value() -> None:
     alone = net(*pad_batch([small], torch.float64))[0]
     padded = net(*pad_batch([small, big], torch.float64))[0]
     assert alone[0].item() == pytest.approx(padded[0].item(), abs=1e-10)
+
+
+def _prefer_unfinished(search: GHSSearch) -> None:
+    """A value function that rates every unfinished state above every finished one."""
+    search.predict = lambda states: [0.0 if "S" not in s.graph else 1.0 for s in states]
+
+
+def test_greedy_walks_are_stopped_before_they_cannot_finish(space: ToySpace) -> None:
+    search = _ghs(space, eps_start=0.0, eps_end=0.0, eps_sample_start=1.0, eps_sample_end=1.0)
+    _prefer_unfinished(search)
+    p = search.propose()
+    assert p is not None and space.is_complete(p.state)
+    assert p.state.depth == space.max_depth  # kept unfinished as long as it could
+    assert search.invalid_candidates == 0
+
+
+def test_without_pruning_greedy_walks_run_to_the_depth_limit_and_are_regenerated(
+    space: ToySpace,
+) -> None:
+    search = _ghs(
+        space,
+        eps_start=0.0,
+        eps_end=0.0,
+        eps_sample_start=1.0,
+        eps_sample_end=1.0,
+        prune_unfinishable=False,
+        max_candidate_tries=5,
+    )
+    _prefer_unfinished(search)
+    assert search.propose() is None  # the original's behaviour: every walk ends incomplete
+    assert search.invalid_candidates == 5
+
+
+def test_greedy_walks_on_the_standard_grammar_finish_first_time() -> None:
+    from rgdsl.lang import load_grammar
+    from rgdsl.search import GrammarSpace
+
+    space = GrammarSpace(load_grammar("standard"))
+    search = GHSSearch(
+        space, GHSConfig(eps_start=0.0, eps_end=0.0, num_samples=2, opt_iter=1), seed=0
+    )
+    for _ in range(2):
+        p = search.propose()
+        assert p is not None and space.is_complete(p.state)
+        search.observe(p, Outcome(5.0))
+    assert search.invalid_candidates == 0

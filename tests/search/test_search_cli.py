@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import sys
 from pathlib import Path
 
 import pytest
@@ -129,14 +130,10 @@ def test_unknown_backend_option_is_a_clear_error(tmp_path: Path) -> None:
     assert result.exit_code == 1 and "max_tries" in result.output
 
 
-def test_ray_executor_without_ray_is_a_clear_error(tmp_path: Path) -> None:
-    pytest.importorskip("sys")
-    try:
-        import ray  # noqa: F401
-
-        pytest.skip("ray is installed")
-    except ImportError:
-        pass
+def test_ray_executor_without_ray_is_a_clear_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` raises ImportError
     result = CliRunner().invoke(
         main,
         [

@@ -6,8 +6,9 @@ One iteration ``i`` of ``N`` (``num_iterations``):
    ``ε_sample`` draw one candidate, otherwise ``K = num_samples`` (the code's form of the
    paper's second ε-greedy step).
 2. Each candidate is derived from the initial graph: at every step, with probability ε a uniform
-   random applicable rule, otherwise ``argmax_a V(P(s, a))`` over all next states, evaluated in
-   ONE padded batch. A walk that ends incomplete (no action, depth limit) is regenerated.
+   random applicable rule, otherwise ``argmax_a V(P(s, a))`` over all next states. The K walks
+   advance in lockstep, so every greedy step of a round, all next states of all walks, is ONE
+   padded batch. A walk that ends incomplete (no action, depth limit) is regenerated.
 3. Keep the candidate with the highest predicted ``V`` (one batch) and propose it.
 4. The outcome's reward, or ``invalid_reward`` (−2) for an invalid design, updates
    ``V̂[key(s)] = max(V̂[key(s)], r)`` for every state of the candidate's derivation, initial
@@ -167,23 +168,63 @@ class GHSSearch(SearchBackend):
 
     # -- design phase -------------------------------------------------------------------
 
-    def _candidate(self, eps: float) -> list[DesignState] | None:
-        """One ε-greedy derivation (all its states), regenerated while it ends incomplete."""
-        for _ in range(self.config.max_candidate_tries):
-            state = self.space.initial()
-            trajectory = [state]
-            while not self.space.is_complete(state):
-                nexts = self._children(state)
-                if not nexts:
-                    break
+    def _candidates(self, eps: float, n: int) -> list[list[DesignState]]:
+        """``n`` ε-greedy derivations (all their states), walked in lockstep so that one step's
+        greedy choices for every walk are scored in ONE forward pass. A walk that ends
+        incomplete starts again, at most ``max_candidate_tries`` times."""
+        cfg, space = self.config, self.space
+        walks = [[space.initial()] for _ in range(n)]
+        tries = [0] * n
+        done: list[list[DesignState] | None] = [None] * n
+        active = list(range(n))
+        while active:
+            greedy: list[tuple[int, list[DesignState]]] = []
+            going = []
+            for w in active:
+                state = walks[w][-1]
+                if space.is_complete(state):
+                    done[w] = walks[w]
+                    continue
                 if self.rng.random() < eps:
-                    state = nexts[int(self.rng.integers(len(nexts)))]
+                    nxt = self._random_child(state)
+                    if nxt is not None:
+                        walks[w].append(nxt)
+                        going.append(w)
+                        continue
                 else:
-                    state = nexts[int(np.argmax(self.predict(nexts)))]
-                trajectory.append(state)
-            if self.space.is_complete(state):
-                return trajectory
-            self.invalid_candidates += 1
+                    nexts = self._children(state)
+                    if nexts:
+                        greedy.append((w, nexts))
+                        going.append(w)
+                        continue
+                self.invalid_candidates += 1  # a dead end: no step can finish this walk
+                tries[w] += 1
+                if tries[w] < cfg.max_candidate_tries:
+                    walks[w] = [space.initial()]
+                    going.append(w)
+            if greedy:
+                values = self.predict([s for _, nexts in greedy for s in nexts])
+                at = 0
+                for w, nexts in greedy:
+                    best = int(np.argmax(values[at : at + len(nexts)]))
+                    walks[w].append(nexts[best])
+                    at += len(nexts)
+            active = going
+        return [d for d in done if d is not None]
+
+    def _finishable(self, state: DesignState) -> bool:
+        if not self.config.prune_unfinishable:
+            return True
+        return state.depth + self.space.min_steps_to_complete(state) <= self.space.max_depth
+
+    def _random_child(self, state: DesignState) -> DesignState | None:
+        """A uniformly random next state among the finishable ones, stepping only as many
+        actions as it takes to find one (a random step needs no other next state)."""
+        actions = self.space.actions(state)
+        for j in self.rng.permutation(len(actions)):
+            nxt = self.space.step(state, actions[int(j)])
+            if self._finishable(nxt):
+                return nxt
         return None
 
     def _children(self, state: DesignState) -> list[DesignState]:
@@ -194,9 +235,7 @@ class GHSSearch(SearchBackend):
             self._transitions.move_to_end(state.key)
             return hit[1]
         nexts = [self.space.step(state, a) for a in self.space.actions(state)]
-        if self.config.prune_unfinishable:
-            limit = self.space.max_depth
-            nexts = [n for n in nexts if n.depth + self.space.min_steps_to_complete(n) <= limit]
+        nexts = [n for n in nexts if self._finishable(n)]
         self._transitions[state.key] = (state.rules, nexts)
         if len(self._transitions) > self.config.transition_cache:
             self._transitions.popitem(last=False)
@@ -207,7 +246,7 @@ class GHSSearch(SearchBackend):
         iteration = self.iterations_done + self._pending
         eps, eps_sample = self.epsilons(iteration)
         n = 1 if self.rng.random() < eps_sample else self.config.num_samples
-        candidates = [c for c in (self._candidate(eps) for _ in range(n)) if c is not None]
+        candidates = self._candidates(eps, n)
         if not candidates:
             return None
         predicted = self.predict([c[-1] for c in candidates])
