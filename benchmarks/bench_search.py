@@ -2,8 +2,8 @@
 
 Runs every algorithm for ``--budget`` iterations (one valid evaluation each; MCTS and random
 also spend cheap invalid evaluations on self-colliding designs) with several seeds, on the
-real evaluator (:func:`rgdsl.exec.evaluate`, MuJoCo + MPPI) with the ``quick`` profile by
-default, and prints:
+real evaluator (:func:`rgdsl.exec.evaluate`, MuJoCo + MPPI, one thread per run) with the
+``quick`` profile by default, and prints:
 
 - best reward after the budget (mean and range over seeds);
 - average derivation steps of all evaluated designs and of the best 10 % (the paper's
@@ -12,10 +12,14 @@ default, and prints:
   (the paper: < 1 s and 6-8 s on their machine, with 2,000 iterations and a full pool).
 
 and saves the cumulative-best curves (mean over seeds) to ``--plot``. The GHS ε schedule spans
-``--ghs-schedule`` iterations (default 2000, the paper's), as ``rgc search`` does, so with a
-short budget GHS is still exploring (ε ≈ 1): the comparison shows early behaviour only.
+the budget (``--ghs-schedule`` to change it), as ``rgc search`` does.
 
-    .venv/bin/python benchmarks/bench_search.py --budget 20 --seeds 0 1
+``--jobs`` runs that many (algorithm, seed) runs at once. ``--results DIR`` keeps each run's
+results store and summary: rerunning the same command reuses finished runs and resumes a
+killed one from its store, so a long comparison can be built up over several sittings.
+
+    .venv/bin/python benchmarks/bench_search.py --budget 150 --seeds 0 1 2 --jobs 2 \
+        --results bench-out
 """
 
 from __future__ import annotations
@@ -146,8 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--ghs-schedule",
         type=int,
-        default=2000,
-        help="GHS num_iterations (the ε schedule length; paper: 2000)",
+        default=None,
+        help="GHS num_iterations, the ε schedule length (default: the budget; paper: 2000)",
     )
     parser.add_argument("--plot", type=Path, default=Path("benchmarks/bench_search.png"))
     parser.add_argument(
@@ -161,6 +165,8 @@ def main(argv: list[str] | None = None) -> int:
         "resumes killed ones (default: a temporary folder)",
     )
     args = parser.parse_args(argv)
+    if args.ghs_schedule is None:
+        args.ghs_schedule = args.budget
 
     with tempfile.TemporaryDirectory() as tmp:
         folder = args.results or Path(tmp)

@@ -6,11 +6,9 @@ running the same command again resumes where it stopped, without repeating an ev
 The evaluator is :func:`rgdsl.exec.evaluate` with the chosen MPPI profile; ``-j N`` runs N
 evaluations at once in worker processes (each with ``cores // N`` MuJoCo threads).
 
-GHS's ε schedule spans its ``num_iterations`` (default 2000, the paper's run length), not
-``-n``: a short run stays exploratory. ``--option num_iterations=N`` makes ε decay over N
-iterations, as the original's ``--num-iterations`` does; decaying within a few dozen
-iterations makes the barely trained network greedy, and its greedy derivations rarely finish
-within the depth limit, so candidates are regenerated many times (slow, as in the original).
+GHS's ε schedule spans the run: its ``num_iterations`` (the paper's N, the total number of
+iterations) is ``-n`` unless ``--option num_iterations=N`` says otherwise, and a resumed store
+keeps the length it started with, so a larger ``-n`` continues the same search.
 """
 
 from __future__ import annotations
@@ -223,7 +221,7 @@ def search(
 
     name = backend_name or algo
     cls = get_backend(name)
-    values = parse_options(options, cls.Config)
+    values = _run_length(cls, parse_options(options, cls.Config), iterations, store_path)
     config = cls.config_from_dict(values)
     g = _grammar(grammar)
     space = GrammarSpace(g, max_depth=depth)
@@ -289,6 +287,28 @@ def search(
     if summary.exhausted:
         click.echo("the design space is exhausted (no valid design left to propose)", err=True)
     click.echo(f"results: {store_path}  (rgc best {store_path}; rgc plot {store_path})")
+
+
+def _run_length(
+    cls: Any, values: dict[str, Any], iterations: int, store_path: Path | None
+) -> dict[str, Any]:
+    """Give a backend's ``num_iterations`` (GHS's ε schedule, the paper's N: the run's total
+    iterations) the value ``-n`` unless ``--option`` sets it. A resumed store keeps the length
+    it was started with, so a larger ``-n`` continues the same search."""
+    if "num_iterations" in values or "num_iterations" not in {f.name for f in fields(cls.Config)}:
+        return values
+    if store_path is not None and store_path.exists():
+        from rgdsl.diag import StoreError
+        from rgdsl.store import Store
+
+        try:
+            with Store.open(store_path) as old:
+                started = old.meta.search_config.get("num_iterations")
+        except StoreError:
+            started = None  # Store.open_or_create reports what is wrong with the file
+        if isinstance(started, int):
+            return {**values, "num_iterations": started}
+    return {**values, "num_iterations": iterations}
 
 
 def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import sys
 from pathlib import Path
 
@@ -65,6 +66,21 @@ def test_search_writes_a_store(tmp_path: Path, stub_evaluator: None, algo: str) 
         out = tmp_path / "curve.png"
         assert _run("plot", str(store), "-o", str(out)).exit_code == 0
         assert out.stat().st_size > 0
+
+
+def test_ghs_epsilon_decays_over_the_runs_iterations_and_keeps_that_length_on_resume(
+    tmp_path: Path, stub_evaluator: None
+) -> None:
+    store = str(tmp_path / "run.sqlite")
+    cheap = ["--option", "num_samples=2", "--option", "opt_iter=1", "--profile", "tiny"]
+    first = _run("search", "standard", "--algo", "ghs", "-n", "2", "--store", store, *cheap)
+    assert first.exit_code == 0, first.output
+    more = _run("search", "standard", "--algo", "ghs", "-n", "3", "--store", store, *cheap)
+    assert more.exit_code == 0 and "resuming" in more.output, more.output
+    with Store.open(store) as s:
+        assert s.meta.search_config["num_iterations"] == 2
+        eps = [t.epsilon for t in s.iter_training()]
+    assert eps[0] == 1.0 and eps[2] == pytest.approx(0.1 + 0.9 * math.exp(-1 / 0.3))
 
 
 def test_running_again_resumes_and_extends(tmp_path: Path, stub_evaluator: None) -> None:
