@@ -1,0 +1,323 @@
+"""The DOT rule builder, kept apart so the mapping onto :class:`Rule` is read in one place.
+
+It is where the importer follows the original's rule construction (original-semantics §1.3).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.rule import (
+    EdgeLabel,
+    NodeLabel,
+    PatternEdge,
+    PatternNode,
+    RhsEdge,
+    RhsNode,
+    Rule,
+)
+from rgdsl.diag import Diagnostic, Severity, Span
+from rgdsl.lang.dot_lex import diag
+from rgdsl.lang.dot_parse import Attr, Digraph, Edge, Node
+
+__all__ = ["JOINT_SYMBOL", "LINK_SYMBOL", "Builder"]
+
+LINK_SYMBOL = "link"
+JOINT_SYMBOL = "joint"
+
+
+def _get(attrs: dict[str, Attr], key: str, default: Any = None) -> Any:
+    attr = attrs.get(key)
+    return default if attr is None else attr.value
+
+
+def _link_attrs(attrs: dict[str, Attr]) -> LinkAttrs:
+    d = LinkAttrs()
+    return LinkAttrs(
+        shape=_get(attrs, "shape"),
+        length=_get(attrs, "length", d.length),
+        radius=_get(attrs, "radius", d.radius),
+        density=_get(attrs, "density", d.density),
+        friction=_get(attrs, "friction", d.friction),
+        color=_get(attrs, "color", d.color),
+        base=_get(attrs, "base", d.base),
+    )
+
+
+def _joint_attrs(attrs: dict[str, Attr]) -> JointAttrs:
+    d = JointAttrs()
+    axis, angle = d.rotation_axis, d.rotation_angle
+    axis_angle = _get(attrs, "axis_angle")
+    if axis_angle is not None and axis_angle[3] != 0.0:
+        axis, angle = tuple(axis_angle[:3]), math.radians(axis_angle[3])
+    limits = _get(attrs, "limits")
+    if limits is not None:
+        limits = (
+            None if limits == (0.0, 0.0) else (math.radians(limits[0]), math.radians(limits[1]))
+        )
+    return JointAttrs(
+        type=_get(attrs, "type"),
+        offset=_get(attrs, "offset", d.offset),
+        rotation_axis=axis,
+        rotation_angle=angle,
+        axis=_get(attrs, "joint_axis", d.axis),
+        kp=_get(attrs, "kp", d.kp),
+        kd=_get(attrs, "kd", d.kd),
+        torque=_get(attrs, "torque", d.torque),
+        control=_get(attrs, "control_mode", d.control),
+        limits=limits,
+        color=_get(attrs, "color", d.color),
+    )
+
+
+class Builder:
+    """Turns parsed digraphs into rules and collects the labels that become symbols."""
+
+    def __init__(self, diags: list[Diagnostic]) -> None:
+        self.diags = diags
+        # label -> where it is first written (the symbol's span)
+        self.node_symbols: dict[str, Span] = {}
+        self.edge_symbols: dict[str, Span] = {}
+
+    def error(self, code: str, message: str, span: Span | None, help: str | None = None) -> None:
+        self.diags.append(diag(code, message, span, help))
+
+    def warn(self, code: str, message: str, span: Span | None, help: str | None = None) -> None:
+        self.diags.append(diag(code, message, span, help, severity=Severity.WARNING))
+
+    def node_label(self, node: Node, rule: str) -> NodeLabel | None:
+        attrs = node.attrs
+        label = _get(attrs, "label", "")
+        if "shape" in attrs:
+            if label:
+                self.warn(
+                    "RG163",
+                    f"rule {rule!r}: label {label!r} of node {node.name!r} is dropped: a node "
+                    f"with a shape is a terminal {LINK_SYMBOL!r}",
+                    attrs["label"].span,
+                )
+            return NodeLabel(LINK_SYMBOL, _link_attrs(attrs))
+        if not label:
+            return None
+        return NodeLabel(label)
+
+    def edge_label(self, edge: Edge, rule: str) -> EdgeLabel:
+        attrs = edge.attrs
+        label = _get(attrs, "label", "") or None
+        mirror = bool(_get(attrs, "mirror", False))
+        if "scale" in attrs and attrs["scale"].value != 1.0:
+            self.warn(
+                "RG163",
+                f"rule {rule!r}: edge attribute 'scale' is ignored (the original never applies it)",
+                attrs["scale"].span,
+            )
+        if _get(attrs, "type", "none") != "none":
+            if label:
+                self.warn(
+                    "RG163",
+                    f"rule {rule!r}: label {label!r} of edge {edge.tail!r} -> {edge.head!r} is "
+                    f"dropped: an edge with a type is a terminal {JOINT_SYMBOL!r}",
+                    attrs["label"].span,
+                )
+            return EdgeLabel(JOINT_SYMBOL, _joint_attrs(attrs), mirror=mirror)
+        return EdgeLabel(label, mirror=mirror)
+
+    def collect_symbols(self, g: Digraph) -> None:
+        """Record the labels ``g`` uses; a terminal's own label is dropped, so it is no symbol."""
+        for node in g.nodes.values():
+            keys = ("require_label",) if "shape" in node.attrs else ("require_label", "label")
+            for key in keys:
+                value = _get(node.attrs, key, "")
+                if value:
+                    self.node_symbols.setdefault(value, node.attrs[key].span)
+        for edge in g.edges:
+            terminal = _get(edge.attrs, "type", "none") != "none"
+            for key in ("require_label",) if terminal else ("require_label", "label"):
+                value = _get(edge.attrs, key, "")
+                if value:
+                    self.edge_symbols.setdefault(value, edge.attrs[key].span)
+
+    def build_rule(self, g: Digraph) -> Rule | None:
+        name = g.name
+        if name is None:
+            self.error(
+                "RG154",
+                "digraph has no name; a rule needs one",
+                g.span,
+                "write `digraph RULE_NAME { ... }`",
+            )
+            return None
+        ok = True
+        for sub in ("L", "R"):
+            if sub not in g.subgraphs:
+                self.error(
+                    "RG155",
+                    f"rule {name!r} has no subgraph {sub!r}",
+                    g.span,
+                    f"add `subgraph {sub} {{ ... }}` (the "
+                    f"{'pattern' if sub == 'L' else 'replacement'})",
+                )
+                ok = False
+        if not ok:
+            return None
+        for node in g.nodes.values():
+            if not ({"L", "R"} & node.subgraphs):
+                self.error(
+                    "RG156",
+                    f"rule {name!r}: node {node.name!r} is in neither L nor R",
+                    node.span,
+                    "declare it inside `subgraph L` or `subgraph R`",
+                )
+                ok = False
+        for edge in g.edges:
+            if {"L", "R"} <= edge.subgraphs:
+                self.error(
+                    "RG157",
+                    f"rule {name!r}: edge {edge.tail!r} -> {edge.head!r} is in both L and R",
+                    edge.span,
+                    "write it once in L and once in R, paired with the same id",
+                )
+                ok = False
+            elif not ({"L", "R"} & edge.subgraphs):
+                self.error(
+                    "RG156",
+                    f"rule {name!r}: edge {edge.tail!r} -> {edge.head!r} is in neither L nor R "
+                    "(the original would silently drop it)",
+                    edge.span,
+                    "move it inside `subgraph L` or `subgraph R`",
+                )
+                ok = False
+        l_edges = [e for e in g.edges if "L" in e.subgraphs and "R" not in e.subgraphs]
+        r_edges = [e for e in g.edges if "R" in e.subgraphs and "L" not in e.subgraphs]
+        for side, edges in (("L", l_edges), ("R", r_edges)):
+            seen: dict[str, Edge] = {}
+            for e in edges:
+                eid = _get(e.attrs, "id", "")
+                if not eid:
+                    continue
+                if eid in seen:
+                    first = seen[eid].span
+                    self.error(
+                        "RG158",
+                        f"rule {name!r}: edge id {eid!r} is used twice in {side} "
+                        f"(first at {first})",
+                        e.attrs["id"].span,
+                        "ids pair one L edge with one R edge; give each its own id",
+                    )
+                    ok = False
+                seen[eid] = e
+        if not ok:
+            return None
+
+        nodes = list(g.nodes.values())
+        lhs = [n for n in nodes if "L" in n.subgraphs]
+        if not lhs:
+            self.error(
+                "RG167",
+                f"rule {name!r}: subgraph L is empty, so the rule has nothing to match",
+                g.subgraphs["L"],
+                'put at least one node in L, e.g. `body [require_label="body"]`',
+            )
+            return None
+        lhs_index = {n.name: i for i, n in enumerate(lhs)}
+        kept = [n for n in lhs if "R" in n.subgraphs]
+        created = [n for n in nodes if "R" in n.subgraphs and "L" not in n.subgraphs]
+        rhs = kept + created
+        rhs_index = {n.name: i for i, n in enumerate(rhs)}
+
+        lhs_nodes = tuple(
+            PatternNode(n.name, _get(n.attrs, "require_label", "") or None, span=n.span)
+            for n in lhs
+        )
+        lhs_edges = tuple(
+            PatternEdge(
+                lhs_index[e.tail],
+                lhs_index[e.head],
+                _get(e.attrs, "require_label", "") or None,
+                _get(e.attrs, "id", "") or None,
+                span=e.span,
+            )
+            for e in l_edges
+        )
+        rhs_nodes: list[RhsNode] = []
+        for n in kept:
+            label: NodeLabel | None = None
+            has_require = bool(_get(n.attrs, "require_label", ""))
+            if has_require or "shape" in n.attrs:
+                label = self.node_label(n, name)
+                if label is None:
+                    self.error(
+                        "RG161",
+                        f"rule {name!r}: kept node {n.name!r} requires a label "
+                        "but gets no new label or shape; the original would erase its "
+                        "label, which rgdsl cannot express",
+                        n.span,
+                        'add label="..." (the same label to keep it) or a shape',
+                    )
+                    ok = False
+            if not has_require:
+                changed = [k for k in n.attrs if k not in ("require_label",)]
+                if changed:
+                    self.warn(
+                        "RG162",
+                        f"rule {name!r}: kept node {n.name!r} gets attributes "
+                        f"({', '.join(changed)}) without a require_label; the original "
+                        "merges only non-default attributes into whatever host node "
+                        "matched, so the imported rule may differ on non-default hosts",
+                        n.attrs[changed[0]].span,
+                        "add require_label to the node in L",
+                    )
+                    if label is None:
+                        label = self.node_label(n, name)
+            rhs_nodes.append(RhsNode(n.name, lhs_index[n.name], label, span=n.span))
+        for n in created:
+            label = self.node_label(n, name)
+            if label is None:
+                self.error(
+                    "RG161",
+                    f"rule {name!r}: created node {n.name!r} has no label and no shape",
+                    n.span,
+                    'give it label="SYMBOL" or a shape',
+                )
+                ok = False
+            rhs_nodes.append(RhsNode(n.name, None, label, span=n.span))
+
+        l_ids = {_get(e.attrs, "id", "") for e in l_edges} - {""}
+        r_ids = {_get(e.attrs, "id", "") for e in r_edges} - {""}
+        for side, edges, other in (("L", l_edges, r_ids), ("R", r_edges, l_ids)):
+            for e in edges:
+                eid = _get(e.attrs, "id", "")
+                if eid and eid not in other:
+                    effect = "deleted" if side == "L" else "created (the id is dropped)"
+                    self.warn(
+                        "RG166",
+                        f"rule {name!r}: edge id {eid!r} in {side} has no partner in "
+                        f"{'R' if side == 'L' else 'L'}, so the edge is {effect}",
+                        e.attrs["id"].span,
+                        "give the L edge and the R edge the same id to preserve the host edges",
+                    )
+        rhs_edges: list[RhsEdge] = []
+        for e in r_edges:
+            eid = _get(e.attrs, "id", "") or None
+            if eid is not None and eid in l_ids:
+                extra = [k for k in e.attrs if k != "id"]
+                if extra:
+                    self.warn(
+                        "RG163",
+                        f"rule {name!r}: attributes ({', '.join(extra)}) of "
+                        f"preserved edge {eid!r} are ignored: the matched host edges keep "
+                        "their own",
+                        e.attrs[extra[0]].span,
+                    )
+                edge_label: EdgeLabel | None = None
+            else:
+                edge_label = self.edge_label(e, name)
+                eid = None  # an unpaired R id names nothing (RG166 above): a plain created edge
+            rhs_edges.append(
+                RhsEdge(rhs_index[e.tail], rhs_index[e.head], edge_label, eid, span=e.span)
+            )
+        if not ok:
+            return None
+        return Rule(name, lhs_nodes, lhs_edges, tuple(rhs_nodes), tuple(rhs_edges), span=g.span)
