@@ -14,7 +14,7 @@ DOC = (ROOT / "docs" / "diagnostics.md").read_text()
 FRONT_END = [
     p
     for p in (ROOT / "rgdsl" / "lang").glob("*.py")
-    if p.name not in {"dot_import.py", "unparse.py", "codes.py"}
+    if p.name not in {"dot_import.py", "unparse.py", "codes.py"} and not p.name.startswith("dot_")
 ]
 
 
