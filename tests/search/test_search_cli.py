@@ -279,6 +279,24 @@ def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
     assert all(r.valid or "collides" in r.reason or r.reason for r in rows)
 
 
+def test_a_ghs_search_on_the_quick_profile_scores_real_designs(tmp_path: Path) -> None:
+    """Two GHS iterations with the quick MPPI profile: rewards are real simulations."""
+    pytest.importorskip("mujoco")
+    store = tmp_path / "run.sqlite"
+    result = _run(
+        "search", "standard", "--algo", "ghs", "-n", "2", "--profile", "quick",
+        "--option", "num_samples=2", "--seed", "3", "--store", str(store),
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    with Store.open(store) as s:
+        rows = list(s.iter_evaluations())
+        assert s.meta.evaluator_config["mppi"]["first_samples"] == 128  # the quick profile
+        assert len(list(s.iter_training())) == 2
+    assert len(rows) == 2
+    for r in rows:  # a simulated reward (upright and still is 4.0), or a stated reason
+        assert (r.valid and 0.0 < r.reward < 10.0 and r.wall_time > 0.1) or r.reason
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["mcts", "ghs"])
 def test_end_to_end_search_of_every_backend_with_two_workers(tmp_path: Path, algo: str) -> None:
