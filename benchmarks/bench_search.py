@@ -97,7 +97,8 @@ def run_one(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dic
             seed=seed,
             checkpoint_every=10,
         )
-        rows = list(store.iter_evaluations())
+        # a store extended past this budget by a longer run still gives this budget's figures
+        rows = [r for r in store.iter_evaluations() if r.iteration < args.budget]
     wall = time.perf_counter() - start
     valid = [r for r in rows if r.valid]
     curve = np.maximum.accumulate([r.reward for r in valid]) if valid else np.array([])
@@ -129,7 +130,7 @@ def _settings(args: argparse.Namespace, algo: str) -> dict[str, Any]:
 
 def cached_or_run(algo: str, seed: int, args: argparse.Namespace, folder: Path) -> dict[str, Any]:
     """A finished run's saved summary when its settings match, else run (or resume) it."""
-    summary = folder / f"{algo}-{seed}.json"
+    summary = folder / f"{algo}-{seed}-n{args.budget}.json"
     if summary.exists():
         saved = json.loads(summary.read_text())
         if saved.get("settings") == _settings(args, algo):
