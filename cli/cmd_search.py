@@ -43,6 +43,7 @@ class SimEvaluator:
         from rgdsl.exec import evaluate
         from rgdsl.search import Outcome
 
+        _quiet_mujoco_warnings()
         result = evaluate(
             state.graph,
             terrain=self.terrain,
@@ -71,6 +72,21 @@ class SimEvaluator:
             "terrain_hash": _terrain_hash(self.terrain),
             "mppi": config,
         }
+
+
+def _quiet_mujoco_warnings() -> None:
+    """Keep MuJoCo's instability warnings out of the terminal during a search.
+
+    MPPI samples that blow up make MuJoCo print "Nan, Inf or huge value in QACC" (and append
+    to MUJOCO_LOG.TXT in the working directory) from its rollout threads. The controller
+    already gives such samples weight 0 and an episode that diverges comes back invalid with
+    its reason, so in a search the messages only garble the progress display. Installed once
+    per process (a worker's first evaluation), and only where no handler is set.
+    """
+    import mujoco
+
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(lambda message: None)
 
 
 def _terrain_hash(terrain: str) -> str:

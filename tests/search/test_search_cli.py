@@ -337,3 +337,22 @@ def test_import_an_original_log_against_the_original_grammar(
         first, second = s.iter_evaluations()
     assert first.reward == 5.25 and len(first.rule_indices) == 25
     assert second.reward is None and not second.valid
+
+
+def test_the_search_evaluator_keeps_mujoco_warnings_out_of_the_terminal() -> None:
+    mujoco = pytest.importorskip("mujoco")
+    from rgdsl.cli.cmd_search import SimEvaluator
+
+    from rgdsl.lang import load_grammar
+    from rgdsl.search import GrammarSpace
+    from rgdsl.search.random_search import random_walk
+
+    space = GrammarSpace(load_grammar("standard"))
+    mujoco.set_mju_user_warning(None)
+    try:
+        import numpy as np
+
+        SimEvaluator("flat", "tiny")(random_walk(space, np.random.default_rng(0)), 0)
+        assert mujoco.get_mju_user_warning() is not None
+    finally:
+        mujoco.set_mju_user_warning(None)
