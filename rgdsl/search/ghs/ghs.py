@@ -23,8 +23,9 @@ Differences from the original, on purpose:
   original takes such steps and regenerates the walk when it ends incomplete. A value network
   rates partial designs highly (their V̂ is the best of all their descendants), so once ε is
   small the original's greedy walks run to the depth limit and are regenerated over and over:
-  0.94 s per candidate and five regenerations each on the standard grammar by iteration 25 of
-  a 60-iteration schedule. ``prune_unfinishable=False`` restores the original.
+  on the standard grammar with ε decaying over 60 iterations, the first 40 made 358 failed
+  walks for 370 candidates, 1 s of design time per candidate. ``prune_unfinishable=False``
+  restores the original.
 - States are keyed by the *exact* design hash (the original's hash merges some different
   designs, §6.4).
 - A design the evaluator rejects (self-collision) is scored −2 by step 4 rather than
