@@ -40,6 +40,8 @@ from rgdsl.lang import load_grammar
 from rgdsl.search import GrammarSpace, get_backend, run_search
 from rgdsl.store import SearchMeta, Store
 
+COLORS = {"ghs": "C0", "mcts": "C1", "random": "C2"}
+
 
 class Timed:
     """Wraps a backend's propose/observe to time the design and learning phases."""
@@ -228,8 +230,9 @@ def _plot(results: list[dict[str, Any]], args: argparse.Namespace) -> None:
         n = min(len(c) for c in curves)
         stack = np.stack([c[:n] for c in curves])
         x = np.arange(1, n + 1)
-        ax.plot(x, stack.mean(axis=0), label=algo)
-        ax.fill_between(x, stack.min(axis=0), stack.max(axis=0), alpha=0.2)
+        color = COLORS.get(algo)  # the same colour for an algorithm in every plot
+        ax.plot(x, stack.mean(axis=0), label=algo, color=color)
+        ax.fill_between(x, stack.min(axis=0), stack.max(axis=0), alpha=0.2, color=color)
     ax.set_xlabel("valid evaluations")
     ax.set_ylabel("cumulative max reward")
     ax.set_title(f"{args.grammar} / {args.terrain} / {args.profile}")
