@@ -94,16 +94,19 @@ class RayExecutor(Executor):
                 ray.init(num_cpus=jobs, include_dashboard=False, logging_level="warning")
             self._started = True
         self._remote = ray.remote(num_cpus=1, max_retries=0)(_call)
-        self._pending: list[Any] = []
+        self._pending: set[Any] = set()  # refs of unfinished tasks, for cancel_futures
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
         ref = self._remote.remote(fn, args, kwargs)
-        self._pending.append(ref)
-        return ref.future()
+        self._pending.add(ref)
+        future = ref.future()
+        # drop the ref once done: a held ref pins its result in Ray's object store all search
+        future.add_done_callback(lambda _: self._pending.discard(ref))
+        return future
 
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
         if cancel_futures:
-            for ref in self._pending:
+            for ref in list(self._pending):
                 self._ray.cancel(ref, force=True)
         self._pending.clear()
         if self._started:

@@ -150,21 +150,10 @@ def test_ray_executor_without_ray_is_a_clear_error(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` raises ImportError
-    result = CliRunner().invoke(
-        main,
-        [
-            "search",
-            "standard",
-            "--algo",
-            "random",
-            "-n",
-            "1",
-            "--executor",
-            "ray",
-            "--store",
-            str(tmp_path / "r"),
-        ],
-    )
+    result = _run(
+        "search", "standard", "--algo", "random", "-n", "1",
+        "--executor", "ray", "--store", str(tmp_path / "r"),
+    )  # fmt: skip
     assert result.exit_code == 1 and "needs Ray" in result.output
 
 
