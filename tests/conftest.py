@@ -5,16 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[1]
-SHARED = REPO.parent / "shared"
+from shared_data import SHARED, require
 
 
 @pytest.fixture
 def shared_dir() -> Path:
-    """``../shared`` beside the checkout; tests that need it skip cleanly where it is absent."""
-    if not (SHARED / "original-grammars").is_dir():
-        pytest.skip("../shared/original-grammars is not available on this machine")
+    """``../shared`` beside the checkout: skipped where absent, a failure under ``CI=true``."""
+    require(SHARED / "original-grammars")
     return SHARED
 
 

@@ -9,6 +9,7 @@ import pytest
 from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shared_data import ORIGINALS, require
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
@@ -16,7 +17,6 @@ from rgdsl.diag import GrammarError, Severity
 from rgdsl.lang.dot_import import dot_to_grammar, import_dot, load_dot
 
 CASES = Path(__file__).resolve().parent / "dot_cases"
-ORIGINALS = Path(__file__).resolve().parents[2].parent / "shared" / "original-grammars"
 
 RULE_COUNTS = {
     "grammar_apr30.dot": 20,
@@ -54,10 +54,7 @@ SEED = 'digraph seed { subgraph L { s [require_label="s"] } subgraph R { s [labe
 
 
 def original(name: str) -> Path:
-    path = ORIGINALS / name
-    if not path.is_file():
-        pytest.skip(f"{ORIGINALS} is not available on this machine")
-    return path
+    return require(ORIGINALS / name)
 
 
 @pytest.fixture

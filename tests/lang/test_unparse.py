@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import pytest
+from shared_data import ORIGINALS, require
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
@@ -23,7 +24,6 @@ from rgdsl.lang.dot_import import load_dot
 from rgdsl.lang.unparse import format_angle, format_number, grammar_to_rg
 
 CASES = Path(__file__).resolve().parent / "dot_cases"
-ORIGINALS = Path(__file__).resolve().parents[2].parent / "shared" / "original-grammars"
 ORIGINAL_FILES = (
     "grammar_apr24.dot",
     "grammar_apr30.dot",
@@ -85,10 +85,7 @@ def recompile(text: str, path: str = "<printed>") -> Grammar:
 
 
 def original(name: str) -> Path:
-    path = ORIGINALS / name
-    if not path.is_file():
-        pytest.skip(f"{ORIGINALS} is not available on this machine")
-    return path
+    return require(ORIGINALS / name)
 
 
 # --- numbers and angles ---------------------------------------------------------------------
