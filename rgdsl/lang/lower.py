@@ -36,7 +36,14 @@ from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, convert, did_you_mean
 
-__all__ = ["DEFAULT_MAX_STEPS", "LANGUAGE_VERSIONS", "LowerResult", "canonical_symbols", "lower"]
+__all__ = [
+    "DEFAULT_MAX_STEPS",
+    "LANGUAGE_VERSIONS",
+    "LowerResult",
+    "canonical_symbols",
+    "lower",
+    "resolve_types",
+]
 
 DEFAULT_MAX_STEPS = 40
 LANGUAGE_VERSIONS = ("1",)
@@ -524,3 +531,15 @@ def lower(module: ast.Module, *, path: str = "<string>", text: str | None = None
         source_text=text,
     )
     return result
+
+
+def resolve_types(module: ast.Module, *, path: str = "<string>") -> dict[str, ComponentType | None]:
+    """Every component type of ``module`` resolved through its ``from`` chain (``None`` for a
+    type that has errors), even when other parts of the file do not compile.
+
+    Editors need a type's effective attributes while the rest of the grammar is broken, which
+    :func:`lower` cannot give since it returns no grammar then.
+    """
+    env = _Lowering(module, path)
+    env.declare()
+    return {name: env.component(name) for name in env.type_decls}
