@@ -119,18 +119,57 @@ def _multitree_root(G: nx.MultiDiGraph) -> int | None:
 
 
 def _tree_string(G: nx.MultiDiGraph, root: int) -> str:
-    order = [root]
-    for v in order:
-        order.extend(G._succ[v])
-    code: dict[int, str] = {}
-    for v in reversed(order):
-        parts = []
-        for c, edges in G._succ[v].items():
-            labels = sorted(edge_key(d["label"]) for d in edges.values())
-            parts.append("[" + ",".join(labels) + "]" + code.pop(c))
-        parts.sort()
-        code[v] = "(" + node_key(G._node[v]["label"]) + "|" + ",".join(parts) + ")"
-    return f"rgdsl-tree-v{HASH_VERSION}:" + code[root]
+    """The serialisation of the module doc, in time near-linear in the size of the design.
+
+    Building ``s(v)`` by concatenating the children's strings copies every subtree once per
+    ancestor (quadratic on a long chain: 7 s at 10k links). Instead, siblings are ordered by
+    *ranks*: every piece of ``s`` (a label ``repr``, a bracketed edge list, a whole ``s(c)``)
+    is self-delimiting, so no piece is a proper prefix of another and comparing two strings
+    ``"(" K "|" parts ")"`` character by character is the same as comparing the tuples
+    ``(K, (part, ...))``, and comparing ``"[" edges "]" s(c)`` the same as comparing
+    ``("[" edges "]", s(c))`` (``")"`` sorts before ``","``, so a shorter part list sorts
+    first, as tuples do). All children of one depth are ranked together (the rank order is the
+    string order), then their parents are ranked by their tuples of child ranks. The string is
+    written once at the end, in the ranked order: the same characters as before, so the
+    hashes do not change (``tests/derive/data/hashes_v1.json`` pins them).
+    """
+    levels = [[root]]
+    while True:
+        nxt = [c for v in levels[-1] for c in G._succ[v]]
+        if not nxt:
+            break
+        levels.append(nxt)
+    rank: dict[int, int] = {}
+    children: dict[int, list[tuple[str, int]]] = {}
+    for level in reversed(levels):
+        keys: dict[int, tuple] = {}
+        for v in level:
+            parts = []
+            for c, edges in G._succ[v].items():
+                labels = sorted(edge_key(d["label"]) for d in edges.values())
+                parts.append(("[" + ",".join(labels) + "]", rank[c], c))
+            parts.sort(key=lambda p: (p[0], p[1]))
+            children[v] = [(p[0], p[2]) for p in parts]
+            keys[v] = (node_key(G._node[v]["label"]), tuple((p[0], p[1]) for p in parts))
+        distinct = sorted(set(keys.values()))
+        position = {key: i for i, key in enumerate(distinct)}
+        for v in level:
+            rank[v] = position[keys[v]]
+    out = [f"rgdsl-tree-v{HASH_VERSION}:"]
+    stack: list[tuple[str, int] | str] = [("", root)]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            out.append(item)
+            continue
+        prefix, v = item
+        out.append(prefix + "(" + node_key(G._node[v]["label"]) + "|")
+        stack.append(")")
+        kids = children[v]
+        for i in range(len(kids) - 1, -1, -1):
+            bracket, c = kids[i]
+            stack.append(("," + bracket if i else bracket, c))
+    return "".join(out)
 
 
 def _wl_string(G: nx.MultiDiGraph) -> str:

@@ -277,3 +277,35 @@ def compiled_standard() -> Grammar:
     if load is None:
         pytest.skip("rgdsl.lang.load_grammar is not available yet")
     return load("standard")
+
+
+def large_design(segments: int, *, leg_links: int = 2):
+    """A walker-shaped design of ``segments`` body segments, each with a mirrored pair of
+    ``leg_links``-link legs: ``segments * (1 + 2 * leg_links)`` links, the shape the standard
+    grammar's designs have, for timing and bounding work on large designs."""
+    from rgdsl.derive.design import from_records
+
+    body = link(LinkAttrs(length=0.15, radius=0.045, density=3.0))
+    leg = link(LinkAttrs(length=0.1, radius=0.025))
+    mount = JointAttrs(type="fixed", offset=0.5, rotation_axis=(0.0, 1.0, 0.0), rotation_angle=1.5)
+    hinge = JointAttrs(type="hinge", axis=(0.0, 1.0, 0.0))
+    nodes: list = []
+    edges: list = []
+    previous = None
+    for _ in range(segments):
+        seg = len(nodes)
+        nodes.append((body, "body", {}))
+        if previous is not None:
+            edges.append((previous, seg, joint(hinge)))
+        parent = seg
+        for i in range(leg_links):
+            v = len(nodes)
+            nodes.append((leg, "leg", {}))
+            if i == 0:
+                edges.append((parent, v, joint(mount)))
+                edges.append((parent, v, joint(mount, mirror=True)))
+            else:
+                edges.append((parent, v, joint(hinge)))
+            parent = v
+        previous = seg
+    return from_records(nodes, edges)
