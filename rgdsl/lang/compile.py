@@ -12,11 +12,12 @@ from pathlib import Path
 
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import Diagnostic, GrammarError, Severity, Span
+from rgdsl.lang import ast
 from rgdsl.lang.check import analyse
 from rgdsl.lang.lower import lower
 from rgdsl.lang.parse import decode_source, parse_text
 
-__all__ = ["compile_bytes", "compile_source", "read_source", "sort_diagnostics"]
+__all__ = ["compile_bytes", "compile_source", "compile_tree", "read_source", "sort_diagnostics"]
 
 
 def sort_diagnostics(diags: list[Diagnostic]) -> list[Diagnostic]:
@@ -46,9 +47,21 @@ def compile_source(text: str, *, path: str = "<string>") -> tuple[Grammar | None
     >>> g.rule_names, [d.code for d in diags]
     (('r',), [])
     """
+    _, grammar, diags = compile_tree(text, path=path)
+    return grammar, diags
+
+
+def compile_tree(
+    text: str, *, path: str = "<string>"
+) -> tuple[ast.Module | None, Grammar | None, list[Diagnostic]]:
+    """:func:`compile_source` that also returns the syntax tree (``None`` on syntax errors).
+
+    The language server indexes names from the tree of the same compile that gave its
+    diagnostics, rather than parsing every edit twice.
+    """
     module, diags = parse_text(text, path=path)
     if module is None:
-        return None, sort_diagnostics(diags)
+        return None, None, sort_diagnostics(diags)
     result = lower(module, path=path, text=text)
     diags = list(result.diagnostics)
     grammar = result.grammar
@@ -61,7 +74,7 @@ def compile_source(text: str, *, path: str = "<string>") -> tuple[Grammar | None
         )
         if any(d.is_error for d in diags):
             grammar = None
-    return grammar, sort_diagnostics(diags)
+    return module, grammar, sort_diagnostics(diags)
 
 
 def compile_bytes(data: bytes, *, path: str) -> tuple[Grammar | None, list[Diagnostic]]:
