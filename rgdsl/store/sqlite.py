@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
+import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -82,7 +83,15 @@ def _lock(path: Path) -> int | None:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX: rely on SQLite's own locking
         return None
-    fd = os.open(path, os.O_RDWR)
+    try:
+        fd = os.open(path, os.O_RDWR)
+    except FileNotFoundError:
+        raise
+    except OSError as err:
+        raise StoreError(
+            f"{path}: cannot open the results store for writing ({err.strerror or err}). "
+            f"Check that it is a file you may write, or pass a different --store."
+        ) from err
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError as err:
@@ -94,8 +103,43 @@ def _lock(path: Path) -> int | None:
     return fd
 
 
+def _is_current(fd: int | None, path: Path) -> bool:
+    """True if the locked ``fd`` is still the file at ``path`` (not one replaced meanwhile)."""
+    if fd is None:
+        return True
+    try:
+        here, there = os.fstat(fd), os.stat(path)
+    except FileNotFoundError:
+        return False
+    return (here.st_dev, here.st_ino) == (there.st_dev, there.st_ino)
+
+
+def _fsync_dir(folder: Path) -> None:
+    """Make a new directory entry durable (a power loss must not forget a created store)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:  # pragma: no cover - not POSIX, or a folder we may not open
+        return
+    try:
+        os.fsync(fd)
+    except OSError:  # pragma: no cover - some filesystems refuse fsync on a folder
+        pass
+    finally:
+        os.close(fd)
+
+
+class _Exists(StoreError):
+    """``create`` found the path taken (possibly by a concurrent create)."""
+
+
 class Store:
-    """An open results store. Use :meth:`create`, :meth:`open` or :meth:`open_or_create`."""
+    """An open results store. Use :meth:`create`, :meth:`open` or :meth:`open_or_create`.
+
+    Creation is atomic: the schema and meta are written and committed in a temporary file in
+    the same folder, which is locked and then hard-linked into place, so the path never shows
+    a half-made store and two concurrent creators cannot both succeed (see
+    :meth:`open_or_create`).
+    """
 
     def __init__(self, path: Path, conn: sqlite3.Connection, lock_fd: int | None) -> None:
         self.path = path
@@ -106,8 +150,9 @@ class Store:
     # -- opening ------------------------------------------------------------------------
 
     @classmethod
-    def _connect(cls, path: Path, *, write: bool) -> Store:
-        lock_fd = _lock(path) if write else None
+    def _connect(cls, path: Path, *, write: bool, lock_fd: int | None = None) -> Store:
+        if write and lock_fd is None:
+            lock_fd = _lock(path)
         try:
             conn = sqlite3.connect(path, timeout=10.0, isolation_level=None)
             conn.execute("PRAGMA journal_mode=WAL")
@@ -123,15 +168,25 @@ class Store:
         """A new, empty store at ``path`` (which must not exist) describing ``meta``."""
         path = Path(path)
         if path.exists():
-            raise StoreError(f"{path}: already exists; open it to resume, or choose a new name")
-        path.touch()
-        store = cls._connect(path, write=True)
-        with store._transaction():
-            for statement in filter(str.strip, _SCHEMA.split(";")):
-                store._conn.execute(statement)
-            rows = {**meta.to_rows(), "schema_version": json.dumps(SCHEMA_VERSION)}
-            store._conn.executemany("INSERT INTO meta VALUES (?, ?)", rows.items())
-        return store
+            raise _Exists(f"{path}: already exists; open it to resume, or choose a new name")
+        temp, lock_fd = _initialised_copy(path, meta)
+        try:
+            try:
+                os.link(temp, path)
+            except FileExistsError as err:
+                raise _Exists(
+                    f"{path}: already exists; open it to resume, or choose a new name"
+                ) from err
+            except OSError as err:  # a filesystem without hard links: an O_EXCL claim
+                _claim_and_replace(temp, path, err)
+        except BaseException:
+            if lock_fd is not None:
+                os.close(lock_fd)
+            raise
+        finally:
+            temp.unlink(missing_ok=True)
+        _fsync_dir(path.parent)
+        return cls._connect(path, write=True, lock_fd=lock_fd)
 
     @classmethod
     def open(cls, path: str | Path, *, write: bool = False) -> Store:
@@ -139,7 +194,15 @@ class Store:
         path = Path(path)
         if not path.is_file():
             raise StoreError(f"{path}: no such results store")
-        store = cls._connect(path, write=write)
+        try:
+            lock_fd = _lock(path) if write else None
+        except FileNotFoundError as err:
+            raise StoreError(f"{path}: no such results store") from err
+        return cls._checked(path, lock_fd, write=write)
+
+    @classmethod
+    def _checked(cls, path: Path, lock_fd: int | None, *, write: bool) -> Store:
+        store = cls._connect(path, write=write, lock_fd=lock_fd)
         try:
             tables = {
                 r[0]
@@ -153,7 +216,9 @@ class Store:
             version = store._meta_value("schema_version")
             if version != SCHEMA_VERSION:
                 raise StoreError(
-                    f"{path}: results store schema {version}, this rgdsl reads {SCHEMA_VERSION}"
+                    f"{path}: results store schema {version!r}, this rgdsl reads "
+                    f"{SCHEMA_VERSION}. Open it with the rgdsl version that wrote it, or start "
+                    f"a new search with a different --store."
                 )
             store.meta  # noqa: B018 - validate now rather than on first use
         except sqlite3.DatabaseError as err:
@@ -168,24 +233,62 @@ class Store:
     def open_or_create(cls, path: str | Path, meta: SearchMeta) -> tuple[Store, bool]:
         """``(store, resumed)``: open and check an existing store, or create a new one.
 
-        Raises StoreError listing every identity field that differs (another grammar, terrain,
-        evaluator or search configuration, backend, seed or batch size).
+        Safe against a concurrent call on the same path: exactly one caller creates the store
+        and the other opens it (or is refused while the first holds it). An existing blank file
+        (empty, or SQLite without a table: left by an rgdsl before 0.2 killed mid-create, or a
+        ``touch``) is replaced, but only while its lock is held and it is still the file at
+        ``path``. Raises StoreError listing every identity field that differs (another
+        grammar, terrain, evaluator or search configuration, backend, seed or batch size).
         """
         path = Path(path)
-        if path.exists() and _is_blank(path):
-            path.unlink()  # a create() killed before its first commit left a blank file
-        if not path.exists():
-            return cls.create(path, meta), False
-        store = cls.open(path, write=True)
-        diffs = store.meta.mismatches(meta)
-        if diffs:
-            store.close()
-            raise StoreError(
-                f"{path}: this store belongs to a different search, so it cannot be resumed "
-                f"({'; '.join(diffs)}). Use the original settings to resume, or pass a new "
-                f"--store to start a fresh search."
-            )
-        return store, True
+        for _ in range(10):  # each retry means another process changed the path meanwhile
+            if not path.exists():
+                try:
+                    return cls.create(path, meta), False
+                except _Exists:
+                    continue  # a concurrent create won: open what it made
+            try:
+                lock_fd = _lock(path)
+            except FileNotFoundError:
+                continue
+            if not _is_current(lock_fd, path):
+                if lock_fd is not None:
+                    os.close(lock_fd)
+                continue
+            if _is_blank(path):
+                return cls._replace_blank(path, lock_fd, meta), False
+            store = cls._checked(path, lock_fd, write=True)
+            diffs = store.meta.mismatches(meta)
+            if diffs:
+                store.close()
+                raise StoreError(
+                    f"{path}: this store belongs to a different search, so it cannot be "
+                    f"resumed ({'; '.join(diffs)}). Use the original settings to resume, or "
+                    f"pass a new --store to start a fresh search."
+                )
+            return store, True
+        raise StoreError(
+            f"{path}: the file kept changing while it was being opened; is another program "
+            f"replacing it? Pass a different --store."
+        )
+
+    @classmethod
+    def _replace_blank(cls, path: Path, blank_fd: int | None, meta: SearchMeta) -> Store:
+        """Swap the blank file whose lock we hold for a new store, locked before it appears."""
+        try:
+            temp, lock_fd = _initialised_copy(path, meta)
+            try:
+                os.replace(temp, path)
+            except BaseException:
+                temp.unlink(missing_ok=True)
+                if lock_fd is not None:
+                    os.close(lock_fd)
+                raise
+        finally:
+            if blank_fd is not None:
+                os.close(blank_fd)
+        _fsync_dir(path.parent)
+        return cls._connect(path, write=True, lock_fd=lock_fd)
 
     def close(self) -> None:
         self._conn.close()
@@ -322,6 +425,76 @@ class _Transaction:
                 self.conn.execute("ROLLBACK")
         except sqlite3.DatabaseError as err:
             raise _wrap(self.path, err) from err
+
+
+def _initialised_copy(path: Path, meta: SearchMeta) -> tuple[Path, int | None]:
+    """A complete new store beside ``path`` under a temporary name, and a lock on it.
+
+    The lock is taken before the file is linked into place, so the creator holds the store
+    from the instant it appears. The connection is closed first, which folds the WAL into the
+    main file (no ``-wal`` to carry along; the WAL flag stays in the header).
+    """
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".creating", dir=path.parent)
+    except OSError as err:
+        raise StoreError(
+            f"{path}: cannot create the results store there ({err.strerror or err}). Check "
+            f"that the folder exists and is writable, or pass a different --store."
+        ) from err
+    os.close(fd)
+    temp = Path(name)
+    try:
+        conn = sqlite3.connect(temp, isolation_level=None)
+        try:
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+            conn.execute("BEGIN IMMEDIATE")
+            for statement in filter(str.strip, _SCHEMA.split(";")):
+                conn.execute(statement)
+            rows = {**meta.to_rows(), "schema_version": json.dumps(SCHEMA_VERSION)}
+            conn.executemany("INSERT INTO meta VALUES (?, ?)", rows.items())
+            conn.execute("COMMIT")
+        finally:
+            conn.close()
+        return temp, _lock(temp)
+    except sqlite3.DatabaseError as err:
+        temp.unlink(missing_ok=True)
+        raise _wrap(path, err) from err
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
+
+
+def _claim_and_replace(temp: Path, path: Path, link_error: OSError) -> None:
+    """Install ``temp`` at ``path`` where hard links are not supported.
+
+    ``path`` is claimed with ``O_CREAT | O_EXCL`` (only one process can), locked, checked to be
+    still the claimed file, then replaced. A concurrent :meth:`Store.open_or_create` that sees
+    the empty claim cannot replace it: that needs the claim's lock, which we hold.
+    """
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL)
+    except FileExistsError as err:
+        raise _Exists(f"{path}: already exists; open it to resume, or choose a new name") from err
+    except OSError as err:
+        raise StoreError(
+            f"{path}: cannot create the results store ({err.strerror or link_error}). Check "
+            f"that the folder is writable, or pass a different --store."
+        ) from err
+    try:
+        try:
+            import fcntl
+
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except ImportError:  # pragma: no cover - not POSIX
+            pass
+        except OSError as err:
+            raise _Exists(f"{path}: another process is creating this results store") from err
+        if not _is_current(fd, path):
+            raise _Exists(f"{path}: another process is creating this results store")
+        os.replace(temp, path)
+    finally:
+        os.close(fd)
 
 
 def _is_blank(path: Path) -> bool:
