@@ -41,10 +41,12 @@ def best(store_path: Path, top: int, output: Path | None) -> None:
         return
     grammar = None
     if output is not None:
+        from rgdsl.cli.paths import check_output_dir
+
         from rgdsl.store.grammar import grammar_of
 
         grammar = grammar_of(meta, where=str(store_path))
-        output.mkdir(parents=True, exist_ok=True)
+        check_output_dir(output, "-o")
     click.echo(f"{'rank':>4}  {'reward':>8}  {'iter':>5}  {'steps':>5}  design")
     for rank, r in enumerate(ranked, start=1):
         click.echo(
@@ -56,6 +58,9 @@ def best(store_path: Path, top: int, output: Path | None) -> None:
             from rgdsl.derive.designfile import save_design
 
             path = output / f"best-{rank:02d}-{r.design_hash[:12]}.json"
-            save_design(path, grammar, replay_indices(grammar, r.rule_indices))
+            from rgdsl.cli.paths import atomic_output
+
+            with atomic_output(path, "-o") as temp:
+                save_design(temp, grammar, replay_indices(grammar, r.rule_indices))
     if output is not None:
         click.echo(f"wrote {len(ranked)} design files to {output}")

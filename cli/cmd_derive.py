@@ -149,16 +149,21 @@ def derive(
     force: bool,
 ) -> None:
     """Derive a design from GRAMMAR (a shipped name, a .rg file or an original .dot file)."""
+    from rgdsl.cli.paths import atomic_output, check_output
+
     from rgdsl.derive.derivation import replay
     from rgdsl.derive.designfile import save_design
 
+    if output is not None:
+        if output.exists() and not force:
+            raise ConfigError(f"-o {output}: the file exists; pass --force to overwrite it.")
+        check_output(output, "-o")
     g = load_grammar_arg(grammar)
     d = build_derivation(g, rules, indices, random_, seed, max_steps)
     G = replay(g, d)
     if output is not None:
-        if output.exists() and not force:
-            raise ConfigError(f"{output} exists; pass --force to overwrite it")
-        save_design(output, g, d, G)
+        with atomic_output(output, "-o") as temp:
+            save_design(temp, g, d, G)
     for line in summary_lines(G, d):
         click.echo(line)
     if output is not None:

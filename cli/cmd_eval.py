@@ -133,12 +133,17 @@ def eval_cmd(
     video: Path | None,
 ) -> None:
     """Evaluate DESIGN (a design file, or a grammar with --rules/--indices)."""
+    from rgdsl.cli.paths import atomic_output, check_output, write_text
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from rgdsl.exec import evaluate
 
     overrides = _parse_sets(sets)
+    if output is not None:  # before the evaluation, so a bad path loses no result
+        check_output(output, "-o")
+    if video is not None:
+        check_output(video, "--video", suffixes=(".gif", ".mp4"))
     if video is not None:  # the GL backend must be chosen before mujoco is imported
         from rgdsl.mjcf.render import select_gl_backend
 
@@ -179,10 +184,11 @@ def eval_cmd(
     if result.diverged_samples:
         click.echo(f"note        {result.diverged_samples} rollout(s) diverged and got weight 0")
     if output is not None:
-        output.write_text(result.to_json(), encoding="utf-8")
+        write_text(output, result.to_json(), "-o")
         click.echo(f"wrote {output}")
     if video is not None:
-        _write_video(graph, terrain, result, video)
+        with atomic_output(video, "--video") as temp:
+            _write_video(graph, terrain, result, temp)
         click.echo(f"wrote {video}")
 
 

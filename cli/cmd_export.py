@@ -25,10 +25,12 @@ def _robot_and_graph(design: Path) -> tuple[Any, Any]:
 def _write_provenance(path: Path, robot: Any, graph: Any) -> None:
     from dataclasses import asdict
 
+    from rgdsl.cli.paths import write_text
+
     from rgdsl.mjcf import provenance
 
     mapping = {name: asdict(origin) for name, origin in provenance(robot, graph).items()}
-    path.write_text(json.dumps(mapping, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    write_text(path, json.dumps(mapping, indent=1, sort_keys=True) + "\n", "--provenance")
 
 
 @click.command("export")
@@ -72,10 +74,17 @@ def export(
     provenance: Path | None,
 ) -> None:
     """Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF."""
+    from rgdsl.cli.paths import check_output, write_text
+
+    from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import check_design
     from rgdsl.mjcf.emit import to_xml_string
     from rgdsl.terrain import load_terrain
 
+    for path, option in ((output, "-o"), (provenance, "--provenance")):
+        if path is not None:
+            check_output(path, option)
+    silence_mujoco_warnings()  # no MUJOCO_LOG.TXT in the working directory
     robot, graph = _robot_and_graph(design)
     terrain = None if robot_only else load_terrain(terrain_name)
     if not allow_invalid:
@@ -88,5 +97,5 @@ def export(
     if output is None:
         click.echo(xml, nl=False)
     else:
-        output.write_text(xml, encoding="utf-8")
+        write_text(output, xml, "-o")
         click.echo(f"wrote {output} ({len(robot.links)} links, {robot.dof} actuators)", err=True)

@@ -37,6 +37,10 @@ def import_dot_cmd(
     dot_file: Path, output: Path | None, name: str | None, start: str | None
 ) -> None:
     """Import DOT_FILE (the original RoboGrammar format) and print it as .rg source."""
+    from rgdsl.cli.paths import check_output, write_text
+
+    if output is not None:
+        check_output(output, "-o")
     try:
         text = dot_file.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as err:
@@ -59,7 +63,7 @@ def import_dot_cmd(
     if output is None:
         click.echo(source, nl=False)
     else:
-        output.write_text(source, encoding="utf-8")
+        write_text(output, source, "-o")
         click.echo(f"wrote {output} ({len(grammar.rules)} rules)", err=True)
 
 

@@ -35,10 +35,23 @@ def cumulative_best(rewards: list[tuple[int, float | None]]) -> tuple[list[int],
 )
 def plot(stores: tuple[Path, ...], output: Path) -> None:
     """Plot the cumulative best reward of each STORE (and GHS training curves)."""
+    from rgdsl.cli.paths import atomic_output, check_output
+
+    check_output(output, "-o")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    if output.suffix.lstrip(".").lower() not in kinds:
+        from rgdsl.diag import ConfigError
+
+        raise ConfigError(
+            f"-o {output}: matplotlib cannot write {output.suffix or 'files without a suffix'!r}; "
+            f"use one of {', '.join('.' + k for k in sorted(kinds))}."
+        )
 
     from rgdsl.store import Store
 
@@ -79,6 +92,9 @@ def plot(stores: tuple[Path, ...], output: Path) -> None:
         ax2.grid(alpha=0.3)
         ax2.legend(fontsize="small")
     fig.tight_layout()
-    fig.savefig(output, dpi=120)
-    plt.close(fig)
+    try:
+        with atomic_output(output, "-o") as temp:
+            fig.savefig(temp, dpi=120, format=output.suffix.lstrip(".").lower())
+    finally:
+        plt.close(fig)
     click.echo(f"wrote {output}")

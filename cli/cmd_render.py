@@ -84,12 +84,18 @@ def render(
     fps: int,
 ) -> None:
     """Render DESIGN (a design .json) offscreen to an image and optionally a video."""
+    from rgdsl.cli.paths import atomic_output, check_output
+
     from rgdsl.mjcf.render import select_gl_backend
 
+    check_output(output, "-o")
+    if video is not None:
+        check_output(video, "--video", suffixes=(".gif", ".mp4"))
     select_gl_backend()
     import numpy as np
 
     from rgdsl.envs import load_robot
+    from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import compile_model
     from rgdsl.mjcf.render import (
         RenderConfig,
@@ -100,10 +106,12 @@ def render(
     )
     from rgdsl.terrain import load_terrain
 
+    silence_mujoco_warnings()  # no MUJOCO_LOG.TXT in the working directory
     robot = load_robot(design)
     model = compile_model(robot, load_terrain(terrain_name))
     config = RenderConfig(width=width, height=height, fps=fps)
-    write_image(output, render_still(model, config))
+    with atomic_output(output, "-o") as temp:
+        write_image(temp, render_still(model, config))
     click.echo(f"wrote {output}", err=True)
     if video is None:
         return
@@ -116,5 +124,6 @@ def render(
     frames = render_rollout(
         model, controls=controls, control_interval=interval, seconds=seconds, config=config
     )
-    write_video(video, frames, fps)
+    with atomic_output(video, "--video") as temp:
+        write_video(temp, frames, fps)
     click.echo(f"wrote {video} ({len(frames)} frames)", err=True)

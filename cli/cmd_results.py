@@ -51,8 +51,12 @@ def results(
         return
     if len(args) != 1:
         raise ConfigError("give one results store (or `rgc results import CSV... -o STORE`).")
+    from rgdsl.cli.paths import atomic_output, check_output
+
     from rgdsl.store import Store
 
+    if as_csv and output is not None:
+        check_output(output, "-o")
     with Store.open(args[0]) as store:
         if as_csv:
             from rgdsl.store.csv_io import export_csv
@@ -60,7 +64,10 @@ def results(
             if output is None:
                 export_csv(store, sys.stdout)
             else:
-                with output.open("w", newline="", encoding="utf-8") as handle:
+                with (
+                    atomic_output(output, "-o") as temp,
+                    temp.open("w", newline="", encoding="utf-8") as handle,
+                ):
                     n = export_csv(store, handle)
                 click.echo(f"wrote {n} evaluations to {output}", err=True)
             return
@@ -103,6 +110,9 @@ def _import(
         raise ConfigError("rgc results import: give one or more CSV logs.")
     if grammar is None or output is None:
         raise ConfigError("rgc results import needs --grammar G and -o NEW_STORE.sqlite.")
+    from rgdsl.cli.paths import check_output
+
+    check_output(output, "-o")
     from rgdsl.lang import load_grammar
     from rgdsl.store import SearchMeta, Store
     from rgdsl.store.csv_io import import_csv

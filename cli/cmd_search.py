@@ -43,7 +43,6 @@ class SimEvaluator:
         from rgdsl.exec import evaluate
         from rgdsl.search import Outcome
 
-        _quiet_mujoco_warnings()
         result = evaluate(
             state.graph,
             terrain=self.terrain,
@@ -72,21 +71,6 @@ class SimEvaluator:
             "terrain_hash": _terrain_hash(self.terrain),
             "mppi": config,
         }
-
-
-def _quiet_mujoco_warnings() -> None:
-    """Keep MuJoCo's instability warnings out of the terminal during a search.
-
-    MPPI samples that blow up make MuJoCo print "Nan, Inf or huge value in QACC" (and append
-    to MUJOCO_LOG.TXT in the working directory) from its rollout threads. The controller
-    already gives such samples weight 0 and an episode that diverges comes back invalid with
-    its reason, so in a search the messages only garble the progress display. Installed once
-    per process (a worker's first evaluation), and only where no handler is set.
-    """
-    import mujoco
-
-    if mujoco.get_mju_user_warning() is None:
-        mujoco.set_mju_user_warning(lambda message: None)
 
 
 def _terrain_hash(terrain: str) -> str:
@@ -232,9 +216,13 @@ def search(
     Every evaluation is saved in --store the moment it finishes; run the same command again
     to resume after Ctrl-C or a crash.
     """
+    from rgdsl.cli.paths import check_output
+
     from rgdsl.search import GrammarSpace, get_backend, run_search
     from rgdsl.store import SearchMeta, Store
 
+    if store_path is not None:  # before anything is built or simulated
+        check_output(store_path, "--store")
     name = backend_name or algo
     cls = get_backend(name)
     values = _run_length(cls, parse_options(options, cls.Config), iterations, store_path)

@@ -25,6 +25,8 @@ FORMATS = ("png", "svg", "pdf")
 
 def render(dots: list[str], output: Path) -> list[Path]:
     """Write the pictures to ``output`` (numbered when there are several); returns the paths."""
+    from rgdsl.cli.paths import atomic_output, check_output, write_text
+
     suffix = output.suffix.lstrip(".").lower()
     if len(dots) == 1:
         paths = [output]
@@ -32,9 +34,11 @@ def render(dots: list[str], output: Path) -> list[Path]:
         paths = [
             output.with_name(f"{output.stem}-{i:03d}{output.suffix}") for i in range(len(dots))
         ]
+    for path in paths:
+        check_output(path, "-o")
     if suffix == "dot":
         for text, path in zip(dots, paths, strict=True):
-            path.write_text(text)
+            write_text(path, text, "-o")
         return paths
     if suffix not in FORMATS:
         raise ConfigError(
@@ -47,14 +51,18 @@ def render(dots: list[str], output: Path) -> list[Path]:
             "`apt-get install graphviz`); or write DOT text with -o FILE.dot"
         )
     for text, path in zip(dots, paths, strict=True):
-        done = subprocess.run(
-            [exe, f"-T{suffix}", "-o", str(path)],
-            input=text.encode(),
-            capture_output=True,
-            check=False,
-        )
-        if done.returncode != 0:
-            raise ConfigError(f"dot failed on {path}: {done.stderr.decode().strip()}")
+        with atomic_output(path, "-o") as temp:
+            done = subprocess.run(
+                [exe, f"-T{suffix}", "-o", str(temp)],
+                input=text.encode(),
+                capture_output=True,
+                check=False,
+            )
+            if done.returncode != 0:
+                raise ConfigError(
+                    f"-o {path}: Graphviz's dot could not draw the picture "
+                    f"({done.stderr.decode().strip() or f'exit code {done.returncode}'})."
+                )
     return paths
 
 
@@ -110,6 +118,10 @@ def show(
     output: Path | None,
 ) -> None:
     """Draw SOURCE: a grammar's rules (or its RULE), or a design file (.json)."""
+    if output is not None:
+        from rgdsl.cli.paths import check_output
+
+        check_output(output, "-o")
     if source.endswith(".json"):
         if rule is not None:
             raise ConfigError("a RULE argument only makes sense with a grammar, not a design file")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
 import sys
 from importlib.metadata import entry_points
 
@@ -34,6 +35,8 @@ COMMANDS: dict[str, str] = {
     "results": "cmd_results:results",
     "best": "cmd_best:best",
     "plot": "cmd_plot:plot",
+    "lsp": "cmd_lsp:lsp",
+    "explain": "cmd_explain:explain",
 }
 
 
@@ -68,9 +71,44 @@ class LazyGroup(click.Group):
     def invoke(self, ctx: click.Context) -> object:
         try:
             return super().invoke(ctx)
+        except (click.ClickException, click.exceptions.Exit, click.Abort):
+            raise  # usage errors and exits: click prints and sets the code itself
         except RgError as err:
             click.echo(f"error: {err}", err=True)
             sys.exit(1)
+        except Exception as err:  # the last line of defence against tracebacks
+            if os.environ.get(TRACEBACK_ENV):
+                raise
+            click.echo(f"error: {unexpected_message(err, ctx.invoked_subcommand)}", err=True)
+            sys.exit(1)
+
+
+#: set this environment variable to see the traceback of an unexpected error
+TRACEBACK_ENV = "RGDSL_TRACEBACK"
+
+
+def unexpected_message(err: BaseException, command: str | None) -> str:
+    """One paragraph for an exception no rgdsl code raised on purpose.
+
+    The environment's own failures (a file that vanished, the disk, memory) say what happened;
+    anything else is a bug in rgdsl and says so, with how to get the traceback for a report.
+    """
+    where = f"rgc {command}" if command else "rgc"
+    if isinstance(err, MemoryError):
+        return (
+            f"{where} ran out of memory. The input is too large for this machine; try a smaller "
+            f"one (fewer steps, samples or links)."
+        )
+    if isinstance(err, OSError):
+        target = f" {err.filename}" if err.filename else ""
+        reason = (err.strerror or str(err) or type(err).__name__).lower()
+        return f"{where} could not use{target}: {reason}. Check the path and its permissions."
+    detail = str(err) or "no message"
+    return (
+        f"{where} stopped on an internal error ({type(err).__name__}: {detail}). This is a bug "
+        f"in rgdsl, not a problem with your input; please report it with the command line. "
+        f"Run again with {TRACEBACK_ENV}=1 to see the traceback."
+    )
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

@@ -23,7 +23,8 @@ import numpy as np
 from rgdsl.control.config import MPPIConfig, apply_overrides
 from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
-from rgdsl.diag import DeriveError, DesignFileError
+from rgdsl.diag import DeriveError, DesignFileError, MjcfCompileError, RgError
+from rgdsl.exec.mujoco_log import silence_mujoco_warnings
 
 if TYPE_CHECKING:
     import mujoco
@@ -153,8 +154,12 @@ def load_result(path: str | Path) -> EvalResult:
     return EvalResult.from_json(text, source=str(path))
 
 
-def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
-    from rgdsl.robot import build_robot
+def _complete_design(design: Any) -> Any:
+    """The robot or the complete design graph of ``design``; DeriveError when partial.
+
+    A partial design is the caller's mistake (nothing could be evaluated), unlike a complete
+    design that fails to become a simulable robot, which is a result (:func:`_refusal`).
+    """
     from rgdsl.robot.model import Robot
 
     if isinstance(design, Robot):
@@ -172,7 +177,27 @@ def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
             f"nonterminal edge(s) left), so it has no robot to evaluate; derive it until it "
             f"is complete."
         )
-    return build_robot(design)
+    return design
+
+
+def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
+    from rgdsl.robot import build_robot
+    from rgdsl.robot.model import Robot
+
+    design = _complete_design(design)
+    return design if isinstance(design, Robot) else build_robot(design)
+
+
+def _refusal(err: RgError) -> str:
+    """The reason, in one sentence, that a complete design cannot be simulated."""
+    if isinstance(err, MjcfCompileError) and isinstance(err.__cause__, ValueError):
+        lines = [x.strip() for x in str(err.__cause__).splitlines() if x.strip()]
+        detail = "; ".join(lines).removeprefix("Error: ").rstrip(".")
+        return (
+            f"MuJoCo refuses to build this design's model ({detail}), so it cannot be "
+            f"simulated; change the attribute it names (in the grammar or the design file)."
+        )
+    return f"the design cannot be built into a simulable robot: {str(err).rstrip('.')}."
 
 
 def _terrain_of(terrain: Any) -> tuple[Any, str]:
@@ -197,6 +222,7 @@ def build_model(design: nx.MultiDiGraph | Robot, terrain: Any = "flat") -> mujoc
     """The compiled model ``evaluate`` simulates (no self-collision check): for replays."""
     from rgdsl.mjcf.compile import compile_model
 
+    silence_mujoco_warnings()
     terrain_obj, _ = _terrain_of(terrain)
     return compile_model(_robot_of(design), terrain_obj, validate=False)
 
@@ -260,18 +286,20 @@ def evaluate(
     Returns
     -------
     EvalResult
-        Invalid (with a reason) when the design self-collides, the simulation diverges or
-        the reward exceeds the bound; those are results, not exceptions.
+        Invalid (with a reason) when the design cannot become a robot MuJoCo accepts (e.g. an
+        empty joint range), self-collides, the simulation diverges or the reward exceeds the
+        bound; those are results, not exceptions, so one such design never stops a search.
 
     Raises
     ------
     RgError
         When the evaluation cannot run at all (incomplete design, unknown terrain, profile or
-        controller, bad override).
+        controller, bad override, a terrain MuJoCo refuses).
     """
     from rgdsl.control.rollout import initial_state
     from rgdsl.mjcf.compile import check_design, compile_model
 
+    silence_mujoco_warnings()
     start = time.perf_counter()
     ctrl = get_controller(controller)
     terrain_obj, terrain_name = _terrain_of(terrain)
@@ -289,12 +317,17 @@ def evaluate(
         "timestep": config.dt,
         "design": label,
     }
-    robot = _robot_of(design)
-    invalid = check_design(robot)
-    if invalid is not None:
+    design = _complete_design(design)
+    try:  # the robot alone: whatever fails here is this design's own doing
+        robot = _robot_of(design)
+        invalid = check_design(robot)
+        reason = invalid.reason if invalid is not None else ""
+    except (DeriveError, MjcfCompileError) as err:
+        reason = _refusal(err)
+    if reason:
         wall = time.perf_counter() - start
-        return EvalResult(reward=None, valid=False, reason=invalid.reason, wall_time=wall, **common)
-    model = compile_model(robot, terrain_obj, validate=False)
+        return EvalResult(reward=None, valid=False, reason=reason, wall_time=wall, **common)
+    model = compile_model(robot, terrain_obj, validate=False)  # fails for the terrain's sake
     build = time.perf_counter() - start
     outcome: ControlResult = ctrl.optimise(
         model, initial_state(model), config=config, seed=int(seed), progress=progress
