@@ -39,6 +39,7 @@ from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, convert,
 __all__ = [
     "DEFAULT_MAX_STEPS",
     "LANGUAGE_VERSIONS",
+    "MAX_STEPS_LIMIT",
     "LowerResult",
     "canonical_symbols",
     "lower",
@@ -46,6 +47,9 @@ __all__ = [
 ]
 
 DEFAULT_MAX_STEPS = 40
+#: The largest ``max_steps`` a grammar may declare (RG127). The paper derives 40 steps; the
+#: limit bounds the work a derivation or a count is allowed to plan for.
+MAX_STEPS_LIMIT = 10_000
 LANGUAGE_VERSIONS = ("1",)
 
 Kind = Literal["node", "edge"]
@@ -66,6 +70,21 @@ class LowerResult:
     used_types: set[str] = field(default_factory=set)
     symbol_spans: dict[str, Span | None] = field(default_factory=dict)
     type_spans: dict[str, Span | None] = field(default_factory=dict)
+
+
+def _shown(text: str, limit: int = 24) -> str:
+    """``text`` as quoted in a message: a 5,000-digit number is not repeated in full."""
+    return text if len(text) <= limit else f"{text[: limit - 8]}...{text[-5:]} ({len(text)} chars)"
+
+
+def _value_span(span: Span | None, text: str) -> Span | None:
+    """The span of the last token ``text`` of a statement spanning ``span`` (for the caret)."""
+    if span is None or span.end_line is None or span.end_column is None:
+        return span
+    start = span.end_column - len(text)
+    if start < 1:
+        return span
+    return Span(span.path, span.end_line, start, span.end_line, span.end_column)
 
 
 def _err(code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
@@ -135,15 +154,27 @@ class _Lowering:
         max_steps = DEFAULT_MAX_STEPS
         if isinstance(steps, ast.MaxStepsDecl):
             text = steps.text
-            if not text.isdigit() or int(text) < 1:
+            where = _value_span(steps.span, text)
+            digits = text
+            if not digits.isdigit() or not digits.strip("0"):
                 self.error(
                     "RG126",
-                    f"max_steps must be a positive whole number, not {text}",
-                    steps.span,
+                    f"max_steps must be a positive whole number, not {_shown(text)}",
+                    where,
                     "e.g. `max_steps 40`",
                 )
+            elif len(digits.lstrip("0")) > len(str(MAX_STEPS_LIMIT)) or int(digits) > (
+                MAX_STEPS_LIMIT
+            ):
+                # the length test comes first: int() of thousands of digits is refused by Python
+                self.error(
+                    "RG127",
+                    f"max_steps {_shown(text)} is above the limit of {MAX_STEPS_LIMIT} steps",
+                    where,
+                    f"use at most `max_steps {MAX_STEPS_LIMIT}` (the paper's grammars use 40)",
+                )
             else:
-                max_steps = int(text)
+                max_steps = int(digits)
         return (
             name.name.text if isinstance(name, ast.GrammarDecl) else None,
             start.symbol.text if isinstance(start, ast.StartDecl) else None,

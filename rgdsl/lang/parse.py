@@ -1,9 +1,10 @@
 """Text → syntax tree (:mod:`rgdsl.lang.ast`), reporting every independent syntax error.
 
 The grammar (``rg.lark``, package data) is LALR(1) with lark's contextual lexer, so a whole
-file parses in one pass and the parser object is built once per process (:func:`get_parser`,
-with lark's on-disk table cache). The syntax tree is built while parsing (lark's tree-less
-mode, an embedded transformer); each node's span is computed from its tokens.
+file parses in one pass and the parser object is built once per process (:func:`get_parser`;
+its tables are cached in a private per-user directory, :mod:`rgdsl.lang.parser_cache`). The
+syntax tree is built while parsing (lark's tree-less mode, an embedded transformer); each
+node's span is computed from its tokens.
 
 Error recovery
 --------------
@@ -27,6 +28,7 @@ from lark import Lark, Token, Transformer, UnexpectedInput
 
 from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
+from rgdsl.lang.parser_cache import open_parser
 from rgdsl.lang.syntax_errors import describe_syntax_error
 
 __all__ = [
@@ -55,9 +57,9 @@ PARSER_OPTIONS: dict[str, Any] = {
 
 @lru_cache(maxsize=1)
 def get_parser() -> Lark:
-    """The process-wide LALR parser for ``.rg`` that builds lark trees (built once; lark
-    caches its tables on disk). Used for error recovery and the syntax-error catalogue."""
-    return Lark.open_from_package("rgdsl.lang", "rg.lark", cache=True, **PARSER_OPTIONS)
+    """The process-wide LALR parser for ``.rg`` that builds lark trees (built once; its tables
+    are cached per user). Used for error recovery and the syntax-error catalogue."""
+    return open_parser("rgdsl.lang", "rg.lark", **PARSER_OPTIONS)
 
 
 @lru_cache(maxsize=1)
@@ -67,9 +69,7 @@ def _ast_parser() -> tuple[Lark, _ToAst]:
     # lark cannot pass rule positions to an embedded transformer; _ToAst derives every span
     # from its tokens instead, so position propagation would only cost time (~40%).
     options = {**PARSER_OPTIONS, "propagate_positions": False}
-    parser = Lark.open_from_package(
-        "rgdsl.lang", "rg.lark", transformer=transformer, cache=True, **options
-    )
+    parser = open_parser("rgdsl.lang", "rg.lark", transformer=transformer, **options)
     return parser, transformer
 
 

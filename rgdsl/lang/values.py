@@ -3,7 +3,13 @@
 Each attribute a link or joint accepts is described by an :class:`AttrSpec` (its record field,
 its kind of value, its dimension). :func:`convert` checks one written value against its spec
 and returns the SI value, or a diagnostic: RG202 unknown attribute, RG203 wrong type, RG204
-missing unit, RG205 wrong unit dimension, RG206 unknown unit, RG214 value out of range.
+missing unit, RG205 wrong unit dimension, RG206 unknown unit, RG214 value out of range, RG216
+an empty or inverted joint range.
+
+The ranges are those MuJoCo accepts (measured: a zero torque is an "invalid force range", a
+hinge range with ``lo >= hi`` is refused, links thinner or shorter than about 1e-6 m get a
+singular inertia, a 1e300 m link overflows), rounded to round numbers with a wide margin, so a
+grammar that passes ``rgc check`` never builds a robot the simulator refuses.
 
 Every number is stored as a Python ``float`` (never an ``int``), because the grammar's content
 hash distinguishes ``1`` from ``1.0``; angles go through :func:`math.radians`, so a ``.rg``
@@ -25,6 +31,10 @@ __all__ = [
     "EDGE_ONLY_ATTRS",
     "JOINT_ATTRS",
     "LINK_ATTRS",
+    "MAX_MAGNITUDE",
+    "MIN_AXIS_NORM",
+    "MIN_DENSITY",
+    "MIN_SIZE",
     "UNITS",
     "AttrSpec",
     "convert",
@@ -54,6 +64,16 @@ _DIMENSION_WORDS = {
 
 Kind = Literal["number", "enum", "bool", "vec3", "color", "rotation", "angle_pair"]
 
+#: Largest magnitude of any number, in SI units (m, rad, kg/m, N*m, or plain): far above any
+#: robot, far below where products of lengths and densities overflow.
+MAX_MAGNITUDE = 1e6
+#: Smallest link length and radius, in metres (1 mm).
+MIN_SIZE = 1e-3
+#: Smallest link density, in kg/m (1 g/m): a lighter link has a singular inertia.
+MIN_DENSITY = 1e-3
+#: Shortest hinge or rotation axis; a shorter one is too close to zero to have a direction.
+MIN_AXIS_NORM = 1e-6
+
 
 @dataclass(frozen=True)
 class AttrSpec:
@@ -65,13 +85,17 @@ class AttrSpec:
     choices: tuple[str, ...] = ()
     minimum: float | None = None
     positive: bool = False
+    #: Shown with ``minimum`` in messages (``"1 mm"``); the SI value otherwise.
+    minimum_text: str | None = None
 
 
 LINK_ATTRS: dict[str, AttrSpec] = {
     "shape": AttrSpec("shape", "enum", choices=("capsule", "cylinder")),
-    "length": AttrSpec("length", "number", "length", minimum=0.0),
-    "radius": AttrSpec("radius", "number", "length", positive=True),
-    "density": AttrSpec("density", "number", "linear_density", minimum=0.0),
+    "length": AttrSpec("length", "number", "length", minimum=MIN_SIZE, minimum_text="1 mm"),
+    "radius": AttrSpec("radius", "number", "length", minimum=MIN_SIZE, minimum_text="1 mm"),
+    "density": AttrSpec(
+        "density", "number", "linear_density", minimum=MIN_DENSITY, minimum_text="1 g/m"
+    ),
     "friction": AttrSpec("friction", "number", minimum=0.0),
     "color": AttrSpec("color", "color"),
     "base": AttrSpec("base", "bool"),
@@ -84,7 +108,7 @@ JOINT_ATTRS: dict[str, AttrSpec] = {
     "axis": AttrSpec("axis", "vec3"),
     "kp": AttrSpec("kp", "number", minimum=0.0),
     "kd": AttrSpec("kd", "number", minimum=0.0),
-    "torque": AttrSpec("torque", "number", "torque", minimum=0.0),
+    "torque": AttrSpec("torque", "number", "torque", positive=True),
     "control": AttrSpec("control", "enum", choices=("position", "velocity")),
     "limits": AttrSpec("limits", "angle_pair"),
     "color": AttrSpec("color", "color"),
@@ -117,7 +141,35 @@ def _number(q: ast.Value, name: str, dimension: Dimension | None) -> float:
         raise _Bad(_err("RG203", f"'{name}' takes a number", q.span, _example(dimension)))
     value = q.number
     if not math.isfinite(value):
-        raise _Bad(_err("RG203", f"'{name}' must be a finite number, not {q.text}", q.span))
+        raise _Bad(_err("RG203", f"'{name}' must be a finite number, not {_shown(q.text)}", q.span))
+    si = _to_si(q, name, dimension, value)
+    if abs(si) > MAX_MAGNITUDE:
+        unit = _si_unit(dimension)
+        raise _Bad(
+            _err(
+                "RG214",
+                f"'{name}' is too large in magnitude: {_shown(q.text)}"
+                + (f" {q.unit}" if q.unit else "")
+                + f" is beyond the limit of {MAX_MAGNITUDE:,.0f}{unit}",
+                q.span,
+                "no robot part is anywhere near this size; is a unit or an exponent wrong?",
+            )
+        )
+    return si
+
+
+def _shown(text: str, limit: int = 24) -> str:
+    """A number as quoted in a message: a literal of thousands of digits is not repeated."""
+    return text if len(text) <= limit else f"{text[: limit - 8]}...{text[-5:]} ({len(text)} chars)"
+
+
+def _si_unit(dimension: Dimension | None) -> str:
+    return {"length": " m", "angle": " rad", "linear_density": " kg/m", "torque": " N*m"}.get(
+        dimension or "", ""
+    )
+
+
+def _to_si(q: ast.Quantity, name: str, dimension: Dimension | None, value: float) -> float:
     if dimension is None:
         if q.unit is not None:
             raise _Bad(
@@ -125,7 +177,7 @@ def _number(q: ast.Value, name: str, dimension: Dimension | None) -> float:
                     "RG205",
                     f"'{name}' is a plain number and takes no unit (got '{q.unit}')",
                     q.unit_span or q.span,
-                    f"write `{name}: {q.text}`",
+                    f"write `{name}: {_shown(q.text)}`",
                 )
             )
         return float(value)
@@ -135,7 +187,7 @@ def _number(q: ast.Value, name: str, dimension: Dimension | None) -> float:
                 "RG204",
                 f"'{name}' is {_DIMENSION_WORDS[dimension]} and needs a unit",
                 q.span,
-                f"write e.g. `{q.text} {_default_unit(dimension)}`",
+                f"write e.g. `{_shown(q.text)} {_default_unit(dimension)}`",
             )
         )
     if q.unit not in UNITS:
@@ -162,6 +214,14 @@ def _number(q: ast.Value, name: str, dimension: Dimension | None) -> float:
     return float(to_si(value))
 
 
+def _minimum_help(name: str) -> str | None:
+    return {
+        "length": "MuJoCo cannot simulate a link shorter than this; use at least `1 mm`",
+        "radius": "MuJoCo cannot simulate a link thinner than this; use at least `1 mm`",
+        "density": "a lighter link has no usable inertia; use at least `1 g/m`",
+    }.get(name)
+
+
 def _default_unit(dimension: Dimension | None) -> str:
     return {"length": "m", "angle": "deg", "linear_density": "kg/m", "torque": "N*m"}.get(
         dimension or "", ""
@@ -181,13 +241,43 @@ def _vector(v: ast.Value, name: str, n: int, dimension: Dimension | None) -> tup
     return tuple(_number(q, name, dimension) for q in v.items)
 
 
+def _check_axis(vec: tuple[float, ...], what: str, span: Span | None) -> None:
+    if not any(vec):
+        raise _Bad(_err("RG214", f"{what} cannot be the zero vector", span))
+    if math.hypot(*vec) < MIN_AXIS_NORM:
+        raise _Bad(
+            _err(
+                "RG214",
+                f"{what} is too short to give a direction (its length is below {MIN_AXIS_NORM:g})",
+                span,
+                "write a unit vector such as [0, 0, 1]",
+            )
+        )
+
+
 def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
     if spec.kind == "number":
         value = _number(v, name, spec.dimension)
         if spec.positive and value <= 0.0:
-            raise _Bad(_err("RG214", f"'{name}' must be positive, got {value:g}", v.span))
+            raise _Bad(
+                _err(
+                    "RG214",
+                    f"'{name}' must be positive, got {value:g}{_si_unit(spec.dimension)}",
+                    v.span,
+                    "MuJoCo refuses a motor without torque; use a `fixed` joint for none"
+                    if name == "torque"
+                    else None,
+                )
+            )
         if spec.minimum is not None and value < spec.minimum:
-            raise _Bad(_err("RG214", f"'{name}' cannot be negative, got {value:g}", v.span))
+            if spec.minimum == 0.0:
+                message = f"'{name}' cannot be negative, got {value:g}"
+            else:
+                least = spec.minimum_text or f"{spec.minimum:g}{_si_unit(spec.dimension)}"
+                message = (
+                    f"'{name}' must be at least {least}, got {value:g}{_si_unit(spec.dimension)}"
+                )
+            raise _Bad(_err("RG214", message, v.span, _minimum_help(name)))
         return value
     if spec.kind == "enum":
         if not isinstance(v, ast.Word) or v.text not in spec.choices:
@@ -209,8 +299,7 @@ def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
         return v.value
     if spec.kind == "vec3":
         vec = _vector(v, name, 3, None)
-        if not any(vec):
-            raise _Bad(_err("RG214", f"'{name}' cannot be the zero vector", v.span))
+        _check_axis(vec, f"'{name}'", v.span)
         return vec
     if spec.kind == "color":
         vec = _vector(v, name, 3, None)
@@ -219,8 +308,22 @@ def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
         return vec
     if spec.kind == "angle_pair":
         lo, hi = _vector(v, name, 2, "angle")
-        if lo > hi:
-            raise _Bad(_err("RG214", f"'{name}': the lower limit exceeds the upper", v.span))
+        if lo >= hi:
+            what = (
+                "an empty range (both limits are equal)"
+                if lo == hi
+                else "an inverted range (the lower limit is above the upper)"
+            )
+            raise _Bad(
+                _err(
+                    "RG216",
+                    f"'{name}' is {what}; a joint range needs its lower limit below its "
+                    "upper limit",
+                    v.span,
+                    f"write e.g. `{name}: [-45 deg, 45 deg]`, or leave '{name}' out for an "
+                    "unlimited hinge",
+                )
+            )
         return (lo, hi)
     # rotation
     if not isinstance(v, ast.Rotation):
@@ -234,8 +337,7 @@ def _convert(spec: AttrSpec, name: str, v: ast.Value) -> Any:
         )
     angle = _number(v.angle, name, "angle")
     axis = _vector(v.axis, name, 3, None)
-    if not any(axis):
-        raise _Bad(_err("RG214", f"'{name}': the rotation axis cannot be zero", v.axis.span))
+    _check_axis(axis, f"'{name}': the rotation axis", v.axis.span)
     if angle == 0.0:
         return {"rotation_axis": (0.0, 0.0, 1.0), "rotation_angle": 0.0}
     return {"rotation_axis": axis, "rotation_angle": angle}

@@ -348,7 +348,7 @@ def test_values_the_rg_language_rejects_are_errors():
         'radius=0, color="255 0 0"] } }'
     )
     assert [d.code for d in errors] == ["RG160", "RG160"]
-    assert "positive" in errors[0].message
+    assert "at least 0.001" in errors[0].message
 
 
 def test_vector_with_wrong_arity_is_an_error():

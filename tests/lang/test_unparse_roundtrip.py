@@ -35,9 +35,10 @@ SYMBOLS = (
 
 non_negative = st.floats(min_value=0.0, max_value=1e3, allow_nan=False)
 positive = st.floats(min_value=1e-6, max_value=1e3)
+size = st.floats(min_value=1e-3, max_value=1e3)  # lengths, radii, densities: MIN_SIZE up
 anywhere = st.floats(min_value=-1e3, max_value=1e3, allow_nan=False)
 unit = st.floats(min_value=0.0, max_value=1.0)
-vec = st.tuples(anywhere, anywhere, anywhere).filter(any)
+vec = st.tuples(anywhere, anywhere, anywhere).filter(lambda v: math.hypot(*v) >= 1e-6)
 color = st.tuples(unit, unit, unit)
 angle = st.one_of(
     st.integers(-360, 360).map(lambda d: math.radians(d)),
@@ -49,9 +50,9 @@ angle = st.one_of(
 def link_attrs(draw: st.DrawFn) -> LinkAttrs:
     return LinkAttrs(
         shape=draw(st.sampled_from(["capsule", "cylinder"])),
-        length=draw(non_negative),
-        radius=draw(positive),
-        density=draw(non_negative),
+        length=draw(size),
+        radius=draw(size),
+        density=draw(size),
         friction=draw(non_negative),
         color=draw(color),
         base=draw(st.booleans()),
@@ -61,7 +62,8 @@ def link_attrs(draw: st.DrawFn) -> LinkAttrs:
 @st.composite
 def joint_attrs(draw: st.DrawFn) -> JointAttrs:
     rotation = draw(angle) or 0.0  # a rotation by (-)0 is canonically +0 about z
-    limits = draw(st.none() | st.tuples(angle, angle).map(lambda p: (min(p), max(p))))
+    pairs = st.tuples(angle, angle).filter(lambda p: p[0] != p[1])
+    limits = draw(st.none() | pairs.map(lambda p: (min(p), max(p))))
     return JointAttrs(
         type=draw(st.sampled_from(["hinge", "fixed", "free"])),
         offset=draw(anywhere),
@@ -70,7 +72,7 @@ def joint_attrs(draw: st.DrawFn) -> JointAttrs:
         axis=draw(vec),
         kp=draw(non_negative),
         kd=draw(non_negative),
-        torque=draw(non_negative),
+        torque=draw(positive),
         control=draw(st.sampled_from(["position", "velocity"])),
         limits=limits,
         color=draw(color),
