@@ -37,6 +37,8 @@ FORBIDDEN: dict[str, set[str]] = {
     "exec": {"search", "store", "cli"},
     "search": {"exec", "mjcf", "control", "cli"},
     "store": {"exec", "mjcf", "control", "search", "cli"},
+    # the language server: a top layer beside the CLI, on the front end only
+    "lsp": {"robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
 }
 
 
@@ -67,8 +69,17 @@ def test_package_respects_the_pipeline_direction(package: str) -> None:
     assert not offenders, sorted(offenders)
 
 
+def test_nothing_in_the_library_imports_the_language_server() -> None:
+    offenders = {
+        str(f.relative_to(ROOT.parent))
+        for f in ROOT.rglob("*.py")
+        if "lsp" not in f.relative_to(ROOT).parts and "lsp" in _imports(f)
+    }
+    assert not offenders, sorted(offenders)
+
+
 def test_mujoco_and_torch_stay_out_of_the_front_end() -> None:
-    for package in ("lang", "derive"):
+    for package in ("lang", "derive", "lsp"):
         for f in (ROOT / package).rglob("*.py"):
             text = f.read_text()
             assert "import mujoco" not in text and "import torch" not in text, f
