@@ -345,3 +345,102 @@ def test_the_search_evaluator_keeps_mujoco_warnings_out_of_the_terminal() -> Non
         assert mujoco.get_mju_user_warning() is not None
     finally:
         mujoco.set_mju_user_warning(None)
+
+
+#: Two designs: a 2-link robot with a free hinge, or one whose hinge has a marker range that
+#: the test turns into the empty range MuJoCo refuses (the language itself rejects [0, 0]).
+TWO_DESIGNS = """rg 1
+grammar two_designs
+start robot
+max_steps 3
+
+node robot
+edge j
+terminal node link
+terminal edge joint
+
+link part { length: 0.1 m, radius: 0.03 m }
+joint marked { type: hinge, axis: [0, 0, 1], limits: [-1 deg, 1 deg] }
+joint free { type: hinge, axis: [0, 0, 1] }
+
+rule make_robot {
+  lhs { robot: robot }
+  rhs {
+    a: part
+    b: part
+    a -> b: j
+  }
+}
+rule make_refused: j => marked
+rule make_free: j => free
+"""
+
+
+def _swap(value: object, old: object, new: object) -> object:
+    """``value`` with every part equal to ``old`` replaced by ``new`` (frozen dataclasses)."""
+    import dataclasses
+
+    if type(value) is type(old) and value == old:
+        return new
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        changes = {
+            f.name: _swap(getattr(value, f.name), old, new)
+            for f in dataclasses.fields(value)
+            if f.init
+        }
+        return dataclasses.replace(value, **changes)
+    if isinstance(value, tuple):
+        return tuple(_swap(v, old, new) for v in value)
+    return value
+
+
+@pytest.fixture
+def grammar_with_a_refused_design(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A real .rg file; its compiled 'marked' joint gets the range [0, 0] MuJoCo refuses."""
+    import dataclasses
+
+    from rgdsl.derive.attrs import JointAttrs
+    from rgdsl.lang import load_grammar
+
+    path = tmp_path / "two_designs.rg"
+    path.write_text(TWO_DESIGNS)
+    grammar = load_grammar(str(path))
+    marked = next(t.attrs for t in grammar.types if t.name == "marked")
+    assert isinstance(marked, JointAttrs)
+    refused = _swap(grammar, marked, dataclasses.replace(marked, limits=(0.0, 0.0)))
+    monkeypatch.setattr("rgdsl.cli.cmd_search._grammar", lambda spec: refused)
+    return path
+
+
+def _search_two(grammar: Path, store: Path, n: int) -> object:
+    return _run(
+        "search", str(grammar), "--algo", "random", "-n", str(n), "--profile", "tiny",
+        "--seed", "2", "--store", str(store),
+    )  # fmt: skip
+
+
+def test_a_design_the_simulator_refuses_is_stored_invalid_and_the_search_goes_on(
+    tmp_path: Path, grammar_with_a_refused_design: Path
+) -> None:
+    pytest.importorskip("mujoco")
+    store = tmp_path / "run.sqlite"
+    result = _search_two(grammar_with_a_refused_design, store, 2)
+    assert result.exit_code == 0, result.output
+    with Store.open(store) as s:
+        rows = list(s.iter_evaluations())
+    refused = [r for r in rows if r.rule_names[-1] == "make_refused"]
+    assert refused and all(not r.valid for r in refused)
+    assert all("MuJoCo refuses to build this design's model" in r.reason for r in refused)
+    assert sum(r.valid for r in rows) == 2
+
+
+def test_resuming_past_a_refused_design_continues_the_search(
+    tmp_path: Path, grammar_with_a_refused_design: Path
+) -> None:
+    pytest.importorskip("mujoco")
+    store = tmp_path / "run.sqlite"
+    assert _search_two(grammar_with_a_refused_design, store, 1).exit_code == 0
+    result = _search_two(grammar_with_a_refused_design, store, 3)
+    assert result.exit_code == 0, result.output
+    with Store.open(store) as s:
+        assert sum(r.valid for r in s.iter_evaluations()) == 3
