@@ -69,28 +69,44 @@ def _version() -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def _snippet(d: Diagnostic, text: str | None) -> list[str]:
-    if d.span is None or text is None:
+#: Source lines longer than this are shown as a window around the span, so the output stays
+#: proportional to the number of diagnostics even for a file that is one long line.
+SNIPPET_WIDTH = 160
+
+
+def _source_lines(text: str) -> list[str]:
+    """The lines of a source, split once per file (not once per diagnostic: that is quadratic)."""
+    return text.split("\n")
+
+
+def _snippet(d: Diagnostic, lines: list[str] | None) -> list[str]:
+    if d.span is None or lines is None:
         return []
-    lines = text.split("\n")
     if not 1 <= d.span.line <= len(lines):
         return []
     raw = lines[d.span.line - 1]
-    src = raw.expandtabs(4)
     col = max(1, d.span.column)
-    prefix = raw[: col - 1].expandtabs(4)
     if d.span.end_line == d.span.line and d.span.end_column and d.span.end_column > col:
-        width = len(raw[col - 1 : d.span.end_column - 1].expandtabs(4))
+        end = d.span.end_column
     elif d.span.end_line is not None and d.span.end_line > d.span.line:
-        width = max(1, len(src) - len(prefix))
+        end = len(raw) + 1
     else:
-        width = 1
+        end = col + 1
+    lead, tail = "", ""
+    if len(raw) > SNIPPET_WIDTH:  # show a window of the line around the span
+        first = max(0, col - 1 - SNIPPET_WIDTH // 2)
+        last = min(len(raw), first + SNIPPET_WIDTH)
+        lead, tail = ("..." if first else ""), ("..." if last < len(raw) else "")
+        raw, col, end = raw[first:last], col - first, min(end - first, last - first + 1)
+    src = lead + raw.expandtabs(4) + tail
+    prefix = lead + raw[: col - 1].expandtabs(4)
+    width = max(1, len(raw[col - 1 : end - 1].expandtabs(4)))
     gutter = str(d.span.line)
     pad = " " * len(gutter)
     return [
         f"{pad} |",
         f"{gutter} | {src}",
-        f"{pad} | {' ' * len(prefix)}{'^' * max(1, width)}",
+        f"{pad} | {' ' * len(prefix)}{'^' * width}",
     ]
 
 
@@ -98,18 +114,28 @@ def render_human(
     reports: Sequence[FileReport] | Iterable[Diagnostic],
     sources: Mapping[str, str] | None = None,
 ) -> str:
-    """rustc-style text for every diagnostic, each with its source line and a caret."""
+    """rustc-style text for every diagnostic, each with its source line and a caret.
+
+    Linear in the size of the sources plus the number of diagnostics: each source is split
+    into lines once, and each snippet shows at most :data:`SNIPPET_WIDTH` characters.
+    """
     if isinstance(reports, Sequence) and reports and isinstance(reports[0], FileReport):
         items = [(d, r.text) for r in reports for d in r.diagnostics]  # type: ignore[union-attr]
     else:
         src = sources or {}
         items = [(d, src.get(d.span.path) if d.span else None) for d in reports]  # type: ignore[misc]
+    split: dict[int, tuple[str, list[str]]] = {}  # id(text) -> (text, lines); text kept alive
     blocks = []
     for d, text in items:
+        lines = None
+        if text is not None and d.span is not None:
+            if id(text) not in split:
+                split[id(text)] = (text, _source_lines(text))
+            lines = split[id(text)][1]
         out = [f"{d.severity.value}[{d.code}]: {d.message}"]
         if d.span is not None:
             out.append(f"  --> {d.span}")
-        out += _snippet(d, text)
+        out += _snippet(d, lines)
         pad = " " * (len(str(d.span.line)) if d.span else 1)
         if d.help:
             out.append(f"{pad} = help: {d.help}")
