@@ -32,6 +32,7 @@ from rgdsl.lang.parse import get_parser
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
 from rgdsl.lsp.describe import DIMENSION_UNITS, attr_schema, spec_text
 from rgdsl.lsp.index import Index
+from rgdsl.lsp.salvage import EXPECTS_NAME, statement_keywords
 
 __all__ = ["complete", "keyword_terminals"]
 
@@ -49,14 +50,6 @@ def keyword_terminals() -> dict[str, str]:
         if isinstance(t.pattern, PatternStr) and re.fullmatch(r"[a-z_]+", t.pattern.value):
             out[t.name] = t.pattern.value
     return out
-
-
-@lru_cache(maxsize=1)
-def _statement_keywords() -> frozenset[str]:
-    """Keywords that can start a top-level statement (what the parser accepts first)."""
-    accepts = get_parser().parse_interactive("").accepts()
-    kw = keyword_terminals()
-    return frozenset(kw[t] for t in accepts if t in kw)
 
 
 @dataclass(frozen=True)
@@ -83,13 +76,13 @@ def _scan(toks: list[_Tok]) -> tuple[list[_Frame], int, str | None]:
     starts, and the rule it is in (if any)."""
     stack: list[_Frame] = []
     stmt_start = 0
-    starters = _statement_keywords()
+    starters = statement_keywords()
     rule_name = None
     for i, tok in enumerate(toks):
         t = tok.text
         prev = toks[i - 1].text if i else ""
         if not stack and t in starters and not (t in ("node", "edge") and prev == "terminal"):
-            if not (t in ("link", "joint") and prev in (":", "=>", ",", "from", "terminal")):
+            if not (t in ("link", "joint") and prev in EXPECTS_NAME):
                 stmt_start = i
                 rule_name = None
                 if t == "rule" and i + 1 < len(toks):
@@ -154,7 +147,7 @@ def _keywords(text: str, toks: list[_Tok], stmt_start: int, word_start: int) -> 
     kw = keyword_terminals()
     words = {kw[t] for t in accepts if t in kw}
     if "$END" in accepts or not prefix.strip():
-        words |= _statement_keywords()  # the statement may be complete: a new one can start
+        words |= statement_keywords()  # the statement may be complete: a new one can start
     return sorted(words)
 
 
@@ -238,6 +231,29 @@ def _value_items(key: str, owner: str, after_number: bool) -> list[types.Complet
     return [_item("1", value_kind, spec_text(key, spec))]
 
 
+def _rule_nodes(toks: list[_Tok], stmt_start: int) -> list[str]:
+    """Node names written so far in the rule being edited (read from its tokens, since the
+    rule under the cursor rarely parses)."""
+    names: dict[str, None] = {}
+    depth = 0
+    words = statement_keywords() | set(keyword_terminals().values())
+    for i in range(stmt_start, len(toks)):
+        t = toks[i].text
+        if t == "{":
+            depth += 1
+        elif t == "}":
+            depth -= 1
+        prev = toks[i - 1].text if i > stmt_start else ""
+        if (
+            depth == 2
+            and re.fullmatch(r"[A-Za-z_]\w*", t)
+            and t not in words
+            and prev not in (":", "as")
+        ):
+            names.setdefault(t)
+    return list(names)
+
+
 def complete(text: str, offset: int, index: Index | None) -> list[types.CompletionItem]:
     """Completion items for the cursor at ``offset`` of ``text``."""
     before = text[:offset]
@@ -289,7 +305,7 @@ def complete(text: str, offset: int, index: Index | None) -> list[types.Completi
             if side == "rhs":
                 items += _types(index, "joint" if is_edge else "link")
             return items
-        locals_ = [] if index is None or rule_name is None else index.names_in(rule_name, "node")
+        locals_ = _rule_nodes(toks, stmt_start)
         if prev == "as":
             names = (
                 [] if index is None or rule_name is None else index.names_in(rule_name, "edge_name")

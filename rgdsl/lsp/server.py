@@ -30,6 +30,7 @@ from rgdsl.lsp.hover import DesignCounts, attribute_hover, hover_text
 from rgdsl.lsp.index import Index, Ref
 from rgdsl.lsp.outline import document_symbols
 from rgdsl.lsp.rename import RenameRefused, check_renamable, rename_spans
+from rgdsl.lsp.salvage import ChunkCache
 
 __all__ = ["DEFAULT_DEBOUNCE_MS", "RgLanguageServer", "create_server"]
 
@@ -45,6 +46,7 @@ class Workspace:
     last_index: dict[str, Index] = field(default_factory=dict)
     pending: dict[str, asyncio.Task[None]] = field(default_factory=dict)
     counts: DesignCounts = field(default_factory=DesignCounts)
+    chunks: ChunkCache = field(default_factory=ChunkCache)
 
 
 class RgLanguageServer(LanguageServer):
@@ -67,7 +69,11 @@ class RgLanguageServer(LanguageServer):
         if cached is not None and cached.version == doc.version and cached.text == doc.source:
             return cached
         a = analyse_text(
-            doc.source, path=self._path(uri), version=doc.version, encoding=self._encoding()
+            doc.source,
+            path=self._path(uri),
+            version=doc.version,
+            encoding=self._encoding(),
+            cache=self.state.chunks,
         )
         self._store(uri, a)
         return a
@@ -100,9 +106,10 @@ class RgLanguageServer(LanguageServer):
         cached = self.state.analyses.get(uri)
         if cached is None or cached.version != version or cached.text != text:
             loop = asyncio.get_running_loop()
-            path, enc = self._path(uri), self._encoding()
+            path, enc, chunks = self._path(uri), self._encoding(), self.state.chunks
             cached = await loop.run_in_executor(
-                None, lambda: analyse_text(text, path=path, version=version, encoding=enc)
+                None,
+                lambda: analyse_text(text, path=path, version=version, encoding=enc, cache=chunks),
             )
             current = self.workspace.get_text_document(uri)
             if current.version != version or current.source != text:
@@ -246,11 +253,10 @@ def create_server() -> RgLanguageServer:
     @server.feature(types.TEXT_DOCUMENT_RENAME, types.RenameOptions(prepare_provider=True))
     def rename(ls: RgLanguageServer, params: types.RenameParams) -> types.WorkspaceEdit | None:
         uri = params.text_document.uri
+        if not ls.analyse(uri).parsed:
+            raise RenameRefused("the file has syntax errors; fix them before renaming")
         found = ls.ref_at(uri, params.position)
         if found is None:
-            a = ls.analyse(uri)
-            if a.index is None:
-                raise RenameRefused("the file has syntax errors; fix them before renaming")
             return None
         a, index, ref = found
         spans = rename_spans(index, ref, params.new_name)
