@@ -50,12 +50,14 @@ class Fix:
 
 
 def _insert_declaration(a: Analysis, statement: str) -> Edit:
-    """Insert a symbol declaration after the last one (or after the header)."""
+    """Insert a symbol declaration after the last one of its kind (else after the last
+    declaration, else after the header)."""
     assert a.module is not None
-    anchor = None
-    for item in a.module.items:
-        if isinstance(item, ast.SymbolDecl):
-            anchor = item
+    terminal = statement.startswith("terminal ")
+    kind = statement.split()[1 if terminal else 0]
+    decls = [i for i in a.module.items if isinstance(i, ast.SymbolDecl)]
+    same = [d for d in decls if d.kind == kind and d.terminal == terminal]
+    anchor: ast.Item | None = (same or decls or [None])[-1]
     if anchor is None:
         for item in a.module.items:
             if isinstance(item, (ast.Pragma, ast.GrammarDecl, ast.StartDecl, ast.MaxStepsDecl)):
