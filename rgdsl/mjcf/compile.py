@@ -65,7 +65,23 @@ def check_self_collision(
     which mirrors the original's collision filter (§3). Sorted, without duplicates.
     """
     _, model, data = emit(robot, None, config=config)
+    _collide(robot, model, data)
     return self_contacts(model, data)
+
+
+def _collide(robot: Robot, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """Contacts at the start pose. Placement computes the kinematics only, so an export
+    never pays for collision detection (its arena reached 1.7 GB at 10k overlapping links)."""
+    import mujoco
+
+    try:
+        mujoco.mj_forward(model, data)
+    except mujoco.FatalError as err:
+        raise InvalidDesign(
+            f"the design's {len(robot.links)} links make more contacts with each other at its "
+            f"start pose than MuJoCo's memory arena holds ({err}); it cannot be simulated. "
+            f"Use a smaller design, or one whose links do not overlap."
+        ) from None
 
 
 def self_contacts(model: mujoco.MjModel, data: mujoco.MjData) -> list[tuple[int, int]]:
@@ -126,6 +142,7 @@ def compile_model(
     """
     spec, model, data = emit(robot, terrain, config=config, placement=placement)
     if validate:
+        _collide(robot, model, data)
         invalid = _invalid(robot, self_contacts(model, data))
         if invalid is not None:
             raise invalid

@@ -39,7 +39,12 @@ if TYPE_CHECKING:
 
     from rgdsl.terrain.format import Terrain
 
-__all__ = ["Placement", "emit", "link_poses", "to_spec", "to_xml_string"]
+__all__ = ["MAX_MJCF_LINKS", "Placement", "emit", "link_poses", "to_spec", "to_xml_string"]
+
+#: The largest robot emitted. MuJoCo's own model building grows quadratically with the number
+#: of bodies (about 20-40 s for 10,000 links on one core, so hours at the 100,000 links a
+#: design may unfold into); past this a clear error beats an export that never ends.
+MAX_MJCF_LINKS = 10_000
 
 Placement = Literal["bullet", "tight"]
 
@@ -75,7 +80,8 @@ def emit(
     placement: Placement = "bullet",
 ) -> tuple[mujoco.MjSpec, mujoco.MjModel, mujoco.MjData]:
     """:func:`to_spec`, plus the robot-only model and data (root at the origin, after
-    ``mj_forward``) that placement compiled, so callers can inspect self-contacts for free."""
+    ``mj_kinematics``) that placement compiled, so callers can detect self-contacts without a
+    second compile."""
     from rgdsl.mjcf.placement import start_position
 
     _validate(robot)
@@ -133,6 +139,12 @@ def _validate(robot: Robot) -> None:
     """Reject robots MuJoCo could not simulate the way the original does, naming the link."""
     if not robot.links:
         raise MjcfCompileError("the robot has no links; a complete design has at least one")
+    if len(robot.links) > MAX_MJCF_LINKS:
+        raise MjcfCompileError(
+            f"the robot has {len(robot.links)} links, more than the {MAX_MJCF_LINKS} rgdsl "
+            f"emits as a MuJoCo model (MuJoCo's model building grows quadratically with the "
+            f"number of bodies); derive a smaller design"
+        )
     for position, link in enumerate(robot.links):
         where = f"link {link.index} (design node {link.node}, symbol {link.symbol!r})"
         if link.index != position or (link.parent < 0) != (link.index == 0):

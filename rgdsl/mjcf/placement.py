@@ -4,7 +4,8 @@ The original reads the world AABB of every link after one step in an empty world
 the robot by (−upper.x, −lower.y, 0) (y up). Bullet's capsule AABB is loose: the rotated box
 of half sizes (L/2 + r, r, r). MuJoCo's ``geom_aabb`` for a capsule is the same local box, so
 ``"bullet"`` placement reproduces the original; ``"tight"`` uses the exact capsule extents.
-Placement uses the pose at zero joint angles (mj_forward, no step).
+Placement uses the pose at zero joint angles (``mj_kinematics``: no step, no collision
+detection, which on a large overlapping design is what costs time and memory).
 """
 
 from __future__ import annotations
@@ -57,7 +58,7 @@ def start_position(
 ) -> tuple[tuple[float, float, float], mujoco.MjModel, mujoco.MjData]:
     """Root body position that puts the robot (in ``spec``, root at the origin) at its start.
 
-    Also returns the robot-only model and its data after ``mj_forward`` at the origin.
+    Also returns the robot-only model and its data after ``mj_kinematics`` at the origin.
     """
     import mujoco
 
@@ -68,6 +69,6 @@ def start_position(
     except ValueError as err:
         raise MjcfCompileError(f"MuJoCo rejected the robot model: {err}") from err
     data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
+    mujoco.mj_kinematics(model, data)
     lower, upper = robot_aabb(model, data, tight=placement == "tight")
     return (float(-upper[0]), 0.0, float(-lower[2])), model, data

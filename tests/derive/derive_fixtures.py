@@ -279,10 +279,12 @@ def compiled_standard() -> Grammar:
     return load("standard")
 
 
-def large_design(segments: int, *, leg_links: int = 2):
+def large_design(segments: int, *, leg_links: int = 2, fanout: int = 1):
     """A walker-shaped design of ``segments`` body segments, each with a mirrored pair of
     ``leg_links``-link legs: ``segments * (1 + 2 * leg_links)`` links, the shape the standard
-    grammar's designs have, for timing and bounding work on large designs."""
+    grammar's designs have, for timing and bounding work on large designs. Segment i hangs
+    off segment ``(i - 1) // fanout``: a chain for ``fanout=1``, a tree as shallow as a
+    supercritical grammar's (and as MuJoCo's body-depth limit needs) for ``fanout=3``."""
     from rgdsl.derive.design import from_records
 
     body = link(LinkAttrs(length=0.15, radius=0.045, density=3.0))
@@ -291,12 +293,13 @@ def large_design(segments: int, *, leg_links: int = 2):
     hinge = JointAttrs(type="hinge", axis=(0.0, 1.0, 0.0))
     nodes: list = []
     edges: list = []
-    previous = None
-    for _ in range(segments):
+    segment_node: list[int] = []
+    for i in range(segments):
         seg = len(nodes)
         nodes.append((body, "body", {}))
-        if previous is not None:
-            edges.append((previous, seg, joint(hinge)))
+        if i:
+            edges.append((segment_node[(i - 1) // fanout], seg, joint(hinge)))
+        segment_node.append(seg)
         parent = seg
         for i in range(leg_links):
             v = len(nodes)
@@ -307,5 +310,4 @@ def large_design(segments: int, *, leg_links: int = 2):
             else:
                 edges.append((parent, v, joint(hinge)))
             parent = v
-        previous = seg
     return from_records(nodes, edges)
