@@ -41,10 +41,11 @@ def import_dot_cmd(
 
     if output is not None:
         check_output(output, "-o")
-    try:
-        text = dot_file.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as err:
-        click.echo(f"{dot_file}: error: cannot read the file: {err}", err=True)
+    text, diagnostics = dot_import.read_dot(dot_file)
+    if text is None:
+        for diagnostic in diagnostics:
+            click.echo(str(diagnostic), err=True)
+        click.echo(f"{dot_file}: nothing written", err=True)
         sys.exit(1)
     grammar, diagnostics = dot_import.import_dot(text, path=str(dot_file), name=name, start=start)
     for diagnostic in diagnostics:
@@ -59,6 +60,10 @@ def import_dot_cmd(
         "rN: the rule's index in the original's rule sequences.",
         rule_indices=True,
     )
+    too_large = dot_import.printed_size_error(source, str(dot_file))
+    if too_large is not None:
+        click.echo(str(too_large), err=True)
+        sys.exit(1)
     _verify(source, grammar, dot_file)
     if output is None:
         click.echo(source, nl=False)
@@ -73,7 +78,7 @@ def _verify(source: str, grammar: Grammar, dot_file: Path) -> None:
     This guards against a printer bug silently changing a grammar (the same safety net
     ``rgc fmt`` has); it costs one compile of a few kilobytes.
     """
-    again, diagnostics = compile_source(source, path=f"{dot_file.stem}.rg")
+    again, diagnostics = compile_source(source, path=f"<.rg printed from {dot_file}>")
     if again != grammar:
         for diagnostic in diagnostics:
             click.echo(str(diagnostic), err=True)

@@ -76,7 +76,14 @@ RG165   error     a label clashes with another symbol (``link``/``joint``, or an
                   label that is also a node label)
 RG166   warning   an edge ``id`` in ``L`` (or ``R``) has no partner on the other side
 RG167   error     subgraph ``L`` is empty (the rule would match nothing)
+RG168   error     the grammar is too large: the file's edge statements make more than
+                  ``MAX_DOT_EDGES`` edges, or the imported grammar prints to more
+                  ``.rg`` than a ``.rg`` file may hold (2 MiB)
+RG169   error     subgraphs nested more than ``MAX_DOT_DEPTH`` deep
 ======  ========  =================================================================
+
+A file is read like a ``.rg`` file (RG118 unreadable, RG110 not UTF-8, RG111 larger than
+``MAX_DOT_BYTES``), so every problem, these included, names the file, line and column.
 
 Unknown keys are a warning, not an error, because the original accepts (and ignores) them and
 files written for it may carry annotations; a likely typo gets a "did you mean" hint.
@@ -92,12 +99,57 @@ from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, GrammarError, Span
 from rgdsl.lang.dot_build import JOINT_SYMBOL, LINK_SYMBOL, Builder
 from rgdsl.lang.dot_lex import diag, lex
-from rgdsl.lang.dot_parse import Parser
+from rgdsl.lang.dot_parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
+from rgdsl.lang.parse import MAX_SOURCE_BYTES, decode_source
 
-__all__ = ["DEFAULT_MAX_STEPS", "dot_to_grammar", "import_dot", "load_dot"]
+__all__ = [
+    "DEFAULT_MAX_STEPS",
+    "MAX_DOT_BYTES",
+    "MAX_DOT_DEPTH",
+    "MAX_DOT_EDGES",
+    "decode_dot",
+    "dot_to_grammar",
+    "import_dot",
+    "load_dot",
+    "printed_size_error",
+    "read_dot",
+]
 
 #: The original's search depth (``max_rule_seq_len``), used as the grammar's step limit.
 DEFAULT_MAX_STEPS = 40
+#: Largest DOT file imported (RG111). RoboGrammar's grammars are about 5 KB; the limit keeps
+#: the printed ``.rg`` (about as long as the DOT) under the 2 MiB ``.rg`` limit.
+MAX_DOT_BYTES = 1024 * 1024
+
+
+def decode_dot(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
+    """Bytes of a DOT file → text, or a located RG110 (not UTF-8) / RG111 (too large)."""
+    return decode_source(data, path, limit=MAX_DOT_BYTES, kind="DOT")
+
+
+def read_dot(path: str | Path) -> tuple[str | None, list[Diagnostic]]:
+    """Text of a DOT file, or a located diagnostic (RG118 unreadable, RG110, RG111)."""
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except OSError as err:
+        reason = err.strerror or type(err).__name__
+        return None, [diag("RG118", f"cannot read the file: {reason}", Span(str(p), 1, 1), None)]
+    return decode_dot(data, str(p))
+
+
+def printed_size_error(source: str, path: str) -> Diagnostic | None:
+    """RG168 when the ``.rg`` printed from the DOT file at ``path`` exceeds the ``.rg`` limit."""
+    size = len(source.encode("utf-8"))
+    if size <= MAX_SOURCE_BYTES:
+        return None
+    return diag(
+        "RG168",
+        f"the imported grammar prints to {size:,} bytes of .rg, above the limit of "
+        f"{MAX_SOURCE_BYTES:,} bytes (2 MiB) of a .rg file; nothing is written",
+        Span(path, 1, 1),
+        "split the DOT file into smaller grammars",
+    )
 
 
 def _start_symbol(rules: list[Rule]) -> str | None:
@@ -130,6 +182,8 @@ def import_dot(
     mode (the CLI uses it to print warnings too); :func:`dot_to_grammar` and :func:`load_dot`
     raise instead.
     """
+    if len(text) > MAX_DOT_BYTES or len(text.encode("utf-8", "replace")) > MAX_DOT_BYTES:
+        return None, decode_dot(text.encode("utf-8", "replace"), path)[1]
     diags: list[Diagnostic] = []
     toks = lex(text, path, diags)
     graphs = Parser(toks, path, diags).parse_file()
@@ -197,8 +251,8 @@ def import_dot(
     if start not in builder.node_symbols:
         builder.error(
             "RG164",
-            f"start symbol {start!r} is not a node label of this grammar",
-            None,
+            f"start symbol '{start}' is not a node label of this grammar",
+            rules[0].span if rules else Span(path, 1, 1),
             f"choose one of: {', '.join(builder.node_symbols)}",
         )
         return None, diags
@@ -244,13 +298,7 @@ def dot_to_grammar(
 
 def load_dot(path: str | Path, *, name: str | None = None, start: str | None = None) -> Grammar:
     """Import an original RoboGrammar ``.dot`` grammar file (name defaults to the file stem)."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except OSError as err:
-        raise GrammarError(f"{p}: cannot read DOT grammar: {err.strerror or err}") from err
-    except UnicodeDecodeError as err:
-        raise GrammarError(
-            f"{p}: cannot read DOT grammar: not UTF-8 text (byte {err.start}); save it as UTF-8"
-        ) from err
-    return dot_to_grammar(text, path=str(p), name=name, start=start)
+    text, diags = read_dot(path)
+    if text is None:
+        raise GrammarError(f"cannot import DOT grammar: {diags[0]}", diagnostics=diags)
+    return dot_to_grammar(text, path=str(path), name=name, start=start)

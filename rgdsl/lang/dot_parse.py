@@ -15,7 +15,15 @@ from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang.dot_lex import Tok, diag
 from rgdsl.lang.dot_values import EDGE_ATTRS, NODE_ATTRS, BadValue
 
-__all__ = ["Attr", "Digraph", "Edge", "Node", "Parser"]
+__all__ = ["MAX_DOT_DEPTH", "MAX_DOT_EDGES", "Attr", "Digraph", "Edge", "Node", "Parser"]
+
+#: Deepest nesting of subgraphs (``subgraph { ... }`` or bare ``{ ... }``) in a digraph
+#: (RG169). RoboGrammar's files nest two deep (``digraph { subgraph L { } }``); the bound keeps
+#: the recursive-descent parser far from Python's recursion limit.
+MAX_DOT_DEPTH = 64
+#: Most edges a DOT file may make after expanding ``{a b} -> {c d}`` statements (RG168): a
+#: few hundred bytes of subgraph edges would otherwise make millions of them.
+MAX_DOT_EDGES = 100_000
 
 
 @dataclass
@@ -75,6 +83,7 @@ class Parser:
         self.diags = diags
         self.graph: Digraph | None = None
         self.scopes: list[_Scope] = []
+        self.edge_count = 0  # edges made so far in the file (MAX_DOT_EDGES)
 
     # token helpers ---------------------------------------------------------------------------
     @property
@@ -222,6 +231,18 @@ class Parser:
                 name = name_tok.text
                 assert self.graph is not None
                 self.graph.subgraphs.setdefault(name, self.span(name_tok))
+        if len(self.scopes) > MAX_DOT_DEPTH:
+            self.diags.append(
+                diag(
+                    "RG169",
+                    f"subgraphs are nested more than {MAX_DOT_DEPTH} deep; the rest of this "
+                    "digraph is skipped",
+                    self.span(self.tok),
+                    "a RoboGrammar rule needs only `digraph NAME { subgraph L {...} "
+                    "subgraph R {...} }`",
+                )
+            )
+            raise _Sync()
         self.expect("punct", "{", "'{' opening the subgraph")
         parent = self.scopes[-1]
         scope = _Scope(name, dict(parent.node_defaults), dict(parent.edge_defaults))
@@ -248,6 +269,19 @@ class Parser:
         scope = self.scopes[-1]
         member = {s.name for s in self.scopes if s.name is not None}
         assert self.graph is not None
+        made = sum(len(tails) * len(heads) for tails, heads in itertools.pairwise(endpoints))
+        if self.edge_count + made > MAX_DOT_EDGES:
+            self.diags.append(
+                diag(
+                    "RG168",
+                    f"the file makes more than {MAX_DOT_EDGES:,} edges (this statement alone "
+                    f"makes {made:,}); the rest of this digraph is skipped",
+                    span,
+                    "a RoboGrammar rule has a handful of edges; is `{...} -> {...}` intended?",
+                )
+            )
+            raise _Sync()
+        self.edge_count += made
         for tails, heads in itertools.pairwise(endpoints):
             for a in tails:
                 for b in heads:

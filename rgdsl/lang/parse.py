@@ -76,14 +76,20 @@ def _ast_parser() -> tuple[Lark, _ToAst]:
 _AST_LOCK = threading.Lock()
 
 
-def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
-    """Bytes of a file → text, or an RG110/RG111 diagnostic when it is not usable text."""
-    if len(data) > MAX_SOURCE_BYTES:
+def decode_source(
+    data: bytes, path: str, *, limit: int = MAX_SOURCE_BYTES, kind: str = ".rg"
+) -> tuple[str | None, list[Diagnostic]]:
+    """Bytes of a file → text, or an RG110/RG111 diagnostic when it is not usable text.
+
+    ``limit`` and ``kind`` let the DOT importer refuse its own files the same way.
+    """
+    if len(data) > limit:
         return None, [
             Diagnostic(
                 "RG111",
                 Severity.ERROR,
-                f"file is too large ({len(data)} bytes; the limit is {MAX_SOURCE_BYTES})",
+                f"the file is too large: {len(data):,} bytes, above the limit of {limit:,} "
+                f"bytes ({limit / 2**20:g} MiB) for a {kind} file",
                 Span(path, 1, 1),
                 help="a grammar is a few kilobytes; is this the right file?",
             )
@@ -92,7 +98,8 @@ def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
         line = data.count(b"\n", 0, err.start) + 1
-        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        line_start = data.rfind(b"\n", 0, err.start) + 1
+        col = len(data[line_start : err.start].decode("utf-8", "replace")) + 1
         return None, [
             Diagnostic(
                 "RG110",
@@ -100,7 +107,7 @@ def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]
                 f"file is not valid UTF-8 text (byte 0x{data[err.start]:02x} at offset "
                 f"{err.start})",
                 Span(path, line, col),
-                help="save the file as UTF-8; .rg files are plain text",
+                help=f"save the file as UTF-8; {kind} files are plain text",
             )
         ]
     return text.removeprefix("\ufeff"), []

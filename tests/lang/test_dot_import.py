@@ -467,7 +467,7 @@ def test_trailing_junk_is_an_error_not_ignored():
 def test_unreadable_file_is_a_grammar_error(tmp_path):
     path = tmp_path / "latin1.dot"
     path.write_bytes(b"digraph r { \xff }")
-    with pytest.raises(GrammarError, match="not UTF-8"):
+    with pytest.raises(GrammarError, match="not valid UTF-8"):
         load_dot(path)
 
 
