@@ -2,7 +2,7 @@
 
 A backend (:class:`SearchBackend`) is seeded and deterministic: it *proposes* complete designs
 (:class:`Proposal`), is told each one's :class:`Outcome`, and can save and restore its whole
-state as bytes. :func:`run_search` drives it:
+state as a data-only checkpoint (:mod:`rgdsl.search.checkpoint`). :func:`run_search` drives it:
 
 - evaluation ``i`` (0, 1, ... in proposal order) gets the seed :func:`eval_seed` ``(seed, i)``;
 - each finished evaluation is committed to the store at once (in completion order);
@@ -34,6 +34,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from rgdsl.diag import ConfigError, StoreError
+from rgdsl.search.checkpoint import CheckpointError
 from rgdsl.search.executors import process_executor
 from rgdsl.search.space import DesignSpace, DesignState
 from rgdsl.store import Checkpoint, EvaluationRecord, Store, TrainingRecord
@@ -124,35 +125,44 @@ class SearchBackend(ABC):
 
     @abstractmethod
     def get_state(self) -> dict[str, Any]:
-        """Everything needed to continue exactly (picklable)."""
+        """Everything needed to continue exactly, as JSON data (dicts, lists, strings,
+        numbers, booleans, None; arrays via :func:`rgdsl.search.checkpoint.encode_array`):
+        a store may come from anyone, so restoring it must never run code."""
 
     @abstractmethod
     def set_state(self, state: dict[str, Any]) -> None:
-        """Restore what :meth:`get_state` returned."""
+        """Restore what :meth:`get_state` returned, checking every type, shape and range (the
+        ``as_*`` helpers of :mod:`rgdsl.search.checkpoint` raise a CheckpointError saying
+        where the problem is)."""
 
     def checkpoint(self) -> bytes:
-        import pickle
+        """The backend's whole state as a versioned JSON checkpoint (no pickle)."""
+        from rgdsl.search import checkpoint
 
-        return pickle.dumps(
-            {
-                "rng": self.rng.bit_generator.state,
-                "done": self.iterations_done,
-                "backend": self.get_state(),
-            },
-            protocol=pickle.HIGHEST_PROTOCOL,
-        )
+        return checkpoint.dump(self.name, self.iterations_done, self.rng, self.get_state())
 
     def restore(self, blob: bytes) -> None:
-        import pickle
+        """Continue from :meth:`checkpoint`'s blob; CheckpointError if it is not a valid one."""
+        from rgdsl.search import checkpoint
 
-        data = pickle.loads(blob)  # our own store's blob, written by checkpoint()
-        self.rng.bit_generator.state = data["rng"]
-        self.iterations_done = data["done"]
-        self.set_state(data["backend"])
+        data = checkpoint.load(blob, self.name)
+        checkpoint.restore_rng(self.rng, data["rng"])
+        self.set_state(data["state"])
+        self.iterations_done = data["iterations_done"]
 
     def metrics(self) -> dict[str, float]:
         """Live figures for the progress display (GHS: the current ε)."""
         return {}
+
+
+def _unusable_checkpoint(path: object, next_index: int, err: CheckpointError) -> str:
+    return (
+        f"{path}: its checkpoint (before evaluation {next_index}) cannot be restored: {err}. "
+        f"The store's evaluations are intact (rgc results, rgc best and rgc plot read them). "
+        f"To continue, start a new search with a different --store, or delete the store's "
+        f"checkpoints (sqlite3 {path} 'DELETE FROM checkpoints') and resume: the search then "
+        f"replays from its first evaluation, reusing every stored result."
+    )
 
 
 def eval_seed(seed: int, index: int) -> int:
@@ -283,7 +293,10 @@ class _Driver:
                     f"{store.path}: its checkpoint is from backend {ckpt.backend!r}, "
                     f"not {backend.name!r}"
                 )
-            backend.restore(ckpt.state)
+            try:
+                backend.restore(ckpt.state)
+            except CheckpointError as err:
+                raise StoreError(_unusable_checkpoint(store.path, ckpt.next_index, err)) from None
             self.next_index = ckpt.next_index
         for rec in store.iter_evaluations():
             if rec.eval_index < self.next_index:

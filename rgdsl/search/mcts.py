@@ -27,8 +27,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from rgdsl.search import checkpoint as ck
 from rgdsl.search.base import Outcome, Proposal, SearchBackend
 from rgdsl.search.space import DesignState
+from rgdsl.settings import bounded, check_bounds
 
 __all__ = ["MCTSConfig", "MCTSSearch", "TreeNode"]
 
@@ -38,8 +40,11 @@ class MCTSConfig:
     """``max_tries``: failed playouts before a node is blocked (the code's 1000, the paper's
     100); ``amaf_threshold``: the RAVE constant k in β."""
 
-    max_tries: int = 1000
-    amaf_threshold: float = 10.0
+    max_tries: int = bounded(1000, 1)
+    amaf_threshold: float = bounded(10.0, 0.0)
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "MCTS setting")
 
 
 @dataclass
@@ -75,7 +80,7 @@ class MCTSSearch(SearchBackend):
 
     name = "mcts"
     Config = MCTSConfig
-    default_checkpoint_every = 10  # the tree grows; pickling it every iteration is O(n^2)
+    default_checkpoint_every = 10  # the tree grows; saving it every iteration is O(n^2)
 
     def __init__(self, space: Any, config: MCTSConfig | None = None, *, seed: int = 0):
         super().__init__(space, config, seed=seed)
@@ -195,22 +200,87 @@ class MCTSSearch(SearchBackend):
 
     def get_state(self) -> dict[str, Any]:
         return {
-            "nodes": self.nodes,
+            "nodes": {key: _node_data(node) for key, node in self.nodes.items()},
             "nblocked": self.nblocked,
-            "leaf": None if self.leaf is None else [s.rules for s in self.leaf],
-            "leaf_actions": self.leaf_actions,
+            "leaf": None if self.leaf is None else [list(s.rules) for s in self.leaf],
+            "leaf_actions": list(self.leaf_actions),
             "leaf_serial": self.leaf_serial,
             "tries": self.tries,
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
+        from rgdsl.diag import DeriveError
         from rgdsl.search.space import replay
 
-        self.nodes = state["nodes"]
-        self.nblocked = state["nblocked"]
-        self.leaf = (
-            None if state["leaf"] is None else [replay(self.space, r) for r in state["leaf"]]
+        nrules = len(self.space.rule_names)
+        raw_nodes = ck.as_dict(ck.field(state, "nodes", "state"), "state.nodes")
+        nodes = {
+            key: _node_from(value, f"state.nodes[{key!r}]", nrules)
+            for key, value in raw_nodes.items()
+        }
+        paths = ck.field(state, "leaf", "state")
+        leaf = None
+        if paths is not None:
+            leaf = []
+            for i, rules in enumerate(ck.as_list(paths, "state.leaf")):
+                where = f"state.leaf[{i}]"
+                indices = [
+                    ck.as_int(r, f"{where}[{j}]", low=0, high=nrules)
+                    for j, r in enumerate(ck.as_list(rules, where))
+                ]
+                try:
+                    leaf.append(replay(self.space, indices))
+                except DeriveError as err:
+                    raise ck.CheckpointError(f"{where}: {err}") from None
+        actions = [
+            ck.as_int(a, f"state.leaf_actions[{i}]", low=0, high=nrules)
+            for i, a in enumerate(
+                ck.as_list(ck.field(state, "leaf_actions", "state"), "state.leaf_actions")
+            )
+        ]
+        counts = {
+            name: ck.as_int(ck.field(state, name, "state"), f"state.{name}", low=0)
+            for name in ("nblocked", "leaf_serial", "tries")
+        }
+        self.nodes = nodes
+        self.leaf, self.leaf_actions = leaf, actions
+        self.nblocked, self.leaf_serial, self.tries = (
+            counts["nblocked"],
+            counts["leaf_serial"],
+            counts["tries"],
         )
-        self.leaf_actions = state["leaf_actions"]
-        self.leaf_serial = state["leaf_serial"]
-        self.tries = state["tries"]
+
+
+def _node_data(node: TreeNode) -> list[Any]:
+    """``[visits, sum, max, blocked, [[a, n, sum, max]...], [[a, n, sum, max]...] (AMAF)]``:
+    the three per-action dicts of each kind always share their keys (:func:`_bump`)."""
+    return [
+        node.visit_count,
+        node.result_sum,
+        node.result_max,
+        node.blocked,
+        [[a, n, node.action_sums[a], node.action_maxes[a]] for a, n in node.action_visits.items()],
+        [[a, n, node.amaf_sums[a], node.amaf_maxes[a]] for a, n in node.amaf_visits.items()],
+    ]
+
+
+def _node_from(value: Any, where: str, nrules: int) -> TreeNode:
+    visits, total, best, blocked, acts, amaf = ck.as_list(value, where, length=6)
+    node = TreeNode(
+        visit_count=ck.as_int(visits, f"{where}[0]", low=0),
+        result_sum=ck.as_float(total, f"{where}[1]", nonfinite=True),
+        result_max=ck.as_float(best, f"{where}[2]", nonfinite=True),
+        blocked=ck.as_bool(blocked, f"{where}[3]"),
+    )
+    for column, rows, (n_of, sum_of, max_of) in (
+        (4, acts, (node.action_visits, node.action_sums, node.action_maxes)),
+        (5, amaf, (node.amaf_visits, node.amaf_sums, node.amaf_maxes)),
+    ):
+        for i, row in enumerate(ck.as_list(rows, f"{where}[{column}]")):
+            at = f"{where}[{column}][{i}]"
+            a, n, total, best = ck.as_list(row, at, length=4)
+            action = ck.as_int(a, f"{at}[0]", low=0, high=nrules)
+            n_of[action] = ck.as_int(n, f"{at}[1]", low=1)
+            sum_of[action] = ck.as_float(total, f"{at}[2]", nonfinite=True)
+            max_of[action] = ck.as_float(best, f"{at}[3]", nonfinite=True)
+    return node

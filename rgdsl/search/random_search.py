@@ -13,8 +13,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from rgdsl.search import checkpoint as ck
 from rgdsl.search.base import Outcome, Proposal, SearchBackend
 from rgdsl.search.space import DesignState
+from rgdsl.settings import bounded, check_bounds
 
 __all__ = ["RandomSearch", "RandomSearchConfig", "random_walk"]
 
@@ -23,7 +25,10 @@ __all__ = ["RandomSearch", "RandomSearchConfig", "random_walk"]
 class RandomSearchConfig:
     """``max_tries``: attempts per iteration (the original's 1000)."""
 
-    max_tries: int = 1000
+    max_tries: int = bounded(1000, 1)
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "random search setting")
 
 
 def random_walk(space: Any, rng: Any, start: DesignState | None = None) -> DesignState:
@@ -75,4 +80,6 @@ class RandomSearch(SearchBackend):
         return {"tries": self.tries, "proposed": self.proposed}
 
     def set_state(self, state: dict[str, Any]) -> None:
-        self.tries, self.proposed = state["tries"], state["proposed"]
+        tries = ck.as_int(ck.field(state, "tries", "state"), "state.tries", low=0)
+        proposed = ck.as_bool(ck.field(state, "proposed", "state"), "state.proposed")
+        self.tries, self.proposed = tries, proposed

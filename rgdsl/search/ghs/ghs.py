@@ -47,9 +47,11 @@ import numpy as np
 import torch
 
 from rgdsl.diag import ConfigError
+from rgdsl.search import checkpoint as ck
 from rgdsl.search.base import Outcome, Proposal, SearchBackend
 from rgdsl.search.ghs.gnn import ValueNet, pad_batch
 from rgdsl.search.space import DesignState, replay
+from rgdsl.settings import bounded, check_bounds
 from rgdsl.store import TrainingRecord
 
 __all__ = ["GHSConfig", "GHSSearch", "epsilon_schedule"]
@@ -59,29 +61,32 @@ __all__ = ["GHSConfig", "GHSSearch", "epsilon_schedule"]
 class GHSConfig:
     """Hyperparameters, defaulting to the paper's Table 1 and the code's argument list."""
 
-    num_iterations: int = 2000
-    eps_start: float = 1.0
-    eps_end: float = 0.1
-    eps_decay: float = 0.3
-    eps_sample_start: float = 1.0
-    eps_sample_end: float = 0.1
-    eps_sample_decay: float = 0.3
-    num_samples: int = 16
-    opt_iter: int = 25
-    batch_size: int = 32
-    lr: float = 1e-4
-    states_pool_capacity: int = 10_000_000
-    max_nodes: int = 80
-    invalid_reward: float = -2.0
-    max_candidate_tries: int = 1000
+    num_iterations: int = bounded(2000, 1)
+    eps_start: float = bounded(1.0, 0.0, 1.0)
+    eps_end: float = bounded(0.1, 0.0, 1.0)
+    eps_decay: float = bounded(0.3, 0.0, low_open=True)
+    eps_sample_start: float = bounded(1.0, 0.0, 1.0)
+    eps_sample_end: float = bounded(0.1, 0.0, 1.0)
+    eps_sample_decay: float = bounded(0.3, 0.0, low_open=True)
+    num_samples: int = bounded(16, 1)
+    opt_iter: int = bounded(25, 0)
+    batch_size: int = bounded(32, 1)
+    lr: float = bounded(1e-4, 0.0, low_open=True)
+    states_pool_capacity: int = bounded(10_000_000, 1)
+    max_nodes: int = bounded(80, 1)
+    invalid_reward: float = bounded(-2.0)
+    max_candidate_tries: int = bounded(1000, 1)
     #: skip next states that cannot be finished within the depth limit (see the module notes)
     prune_unfinishable: bool = True
     dtype: str = "float64"
-    num_threads: int = 1
+    num_threads: int = bounded(1, 1)
     #: GNN inputs kept in memory (about 10 kB each for standard-grammar designs)
-    feature_cache: int = 20_000
+    feature_cache: int = bounded(20_000, 0)
     #: states whose children are kept (each holds every next design graph)
-    transition_cache: int = 1_000
+    transition_cache: int = bounded(1_000, 0)
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "GHS setting")
 
 
 def epsilon_schedule(i: int, n: int, start: float, end: float, decay: float) -> float:
@@ -309,18 +314,144 @@ class GHSSearch(SearchBackend):
     # -- checkpoint ---------------------------------------------------------------------
 
     def get_state(self) -> dict[str, Any]:
+        """Weights and Adam moments as encoded arrays (bit-exact), the rest as JSON."""
+        opt = self.optimizer.state_dict()
         return {
-            "model": self.model.state_dict(),
-            "optimizer": self.optimizer.state_dict(),
+            "model": {k: _array(t) for k, t in self.model.state_dict().items()},
+            "optimizer": {
+                "state": {
+                    str(pid): {k: _array(v) if torch.is_tensor(v) else v for k, v in st.items()}
+                    for pid, st in opt["state"].items()
+                },
+                "param_groups": [
+                    {k: list(v) if isinstance(v, tuple) else v for k, v in group.items()}
+                    for group in opt["param_groups"]
+                ],
+            },
             "vhat": self.vhat,
-            "pool": list(self.pool),
+            "pool": [[key, list(rules)] for key, rules in self.pool],
             "invalid_candidates": self.invalid_candidates,
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
-        self.model.load_state_dict(state["model"])
-        self.optimizer.load_state_dict(state["optimizer"])
-        self.vhat = dict(state["vhat"])
-        self.pool = deque(state["pool"], maxlen=self.config.states_pool_capacity)
-        self.invalid_candidates = state["invalid_candidates"]
+        nrules = len(self.space.rule_names)
+        weights = _weights(ck.field(state, "model", "state"), self.model.state_dict())
+        optimizer = _optimizer_state(
+            ck.field(state, "optimizer", "state"),
+            self.optimizer.state_dict()["param_groups"],
+            list(self.model.parameters()),
+        )
+        vhat = {
+            key: ck.as_float(v, f"state.vhat[{key!r}]", nonfinite=True)
+            for key, v in ck.as_dict(ck.field(state, "vhat", "state"), "state.vhat").items()
+        }
+        pool = []
+        for i, item in enumerate(ck.as_list(ck.field(state, "pool", "state"), "state.pool")):
+            where = f"state.pool[{i}]"
+            key, rules = ck.as_list(item, where, length=2)
+            key = ck.as_str(key, f"{where}[0]")
+            if key not in vhat:
+                raise ck.CheckpointError(f"{where}: state {key!r} has no entry in state.vhat")
+            rules = tuple(
+                ck.as_int(r, f"{where}[1][{j}]", low=0, high=nrules)
+                for j, r in enumerate(ck.as_list(rules, f"{where}[1]"))
+            )
+            pool.append((key, rules))
+        invalid = ck.as_int(
+            ck.field(state, "invalid_candidates", "state"), "state.invalid_candidates", low=0
+        )
+        try:
+            self.model.load_state_dict(weights)
+            self.optimizer.load_state_dict(optimizer)
+        except (RuntimeError, ValueError, KeyError, TypeError, IndexError) as err:
+            raise ck.CheckpointError(f"state.optimizer: {err}") from None
+        self.vhat = vhat
+        self.pool = deque(pool, maxlen=self.config.states_pool_capacity)
+        self.invalid_candidates = invalid
         self._values.clear()
+
+
+def _array(tensor: torch.Tensor) -> dict[str, Any]:
+    return ck.encode_array(tensor.detach().cpu().numpy())
+
+
+def _dtype_name(tensor: torch.Tensor) -> str:
+    return str(tensor.dtype).removeprefix("torch.")
+
+
+def _weights(value: Any, live: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The saved weights, each checked against the live parameter's dtype and shape."""
+    saved = ck.as_dict(value, "state.model")
+    if set(saved) != set(live):
+        missing, extra = sorted(set(live) - set(saved)), sorted(set(saved) - set(live))
+        raise ck.CheckpointError(
+            f"state.model: not this value network's parameters ({len(missing)} missing, "
+            f"e.g. {missing[:2]}; {len(extra)} unexpected, e.g. {extra[:2]})"
+        )
+    return {
+        name: torch.from_numpy(
+            ck.decode_array(
+                saved[name],
+                f"state.model[{name!r}]",
+                dtype=_dtype_name(t),
+                shape=tuple(t.shape),
+            ).copy()
+        )
+        for name, t in live.items()
+    }
+
+
+def _optimizer_state(
+    value: Any, live_groups: list[dict[str, Any]], params: list[torch.Tensor]
+) -> dict[str, Any]:
+    """Adam's saved ``state_dict``: per-parameter tensors shaped like their parameter (or
+    scalars, the step counts) and hyperparameter groups matching the live optimizer's."""
+    saved = ck.as_dict(value, "state.optimizer")
+    per_param: dict[int, dict[str, Any]] = {}
+    raw_state = ck.as_dict(ck.field(saved, "state", "state.optimizer"), "state.optimizer.state")
+    for key, entry in raw_state.items():
+        where = f"state.optimizer.state[{key!r}]"
+        if not key.isdigit() or int(key) >= len(params):
+            raise ck.CheckpointError(f"{where}: not a parameter index below {len(params)}")
+        param = params[int(key)]
+        values: dict[str, Any] = {}
+        for name, v in ck.as_dict(entry, where).items():
+            at = f"{where}[{name!r}]"
+            if isinstance(v, dict):
+                array = ck.decode_array(v, at)
+                if array.shape not in ((), tuple(param.shape)):
+                    raise ck.CheckpointError(
+                        f"{at}: shape {list(array.shape)}, expected [] or {list(param.shape)}"
+                    )
+                values[name] = torch.from_numpy(array.copy())
+            else:
+                values[name] = ck.as_float(v, at)
+        per_param[int(key)] = values
+    groups = ck.as_list(
+        ck.field(saved, "param_groups", "state.optimizer"),
+        "state.optimizer.param_groups",
+        length=len(live_groups),
+    )
+    checked = []
+    for i, (group, live) in enumerate(zip(groups, live_groups, strict=True)):
+        where = f"state.optimizer.param_groups[{i}]"
+        group = ck.as_dict(group, where)
+        if set(group) != set(live) or group.get("params") != live["params"]:
+            raise ck.CheckpointError(f"{where}: not this optimizer's settings")
+        checked.append({k: _group_value(v, live[k], f"{where}[{k!r}]") for k, v in group.items()})
+    return {"state": per_param, "param_groups": checked}
+
+
+def _group_value(value: Any, live: Any, where: str) -> Any:
+    """A saved hyperparameter, of the same kind as the live one (betas back to a tuple)."""
+    if isinstance(live, tuple):
+        items = ck.as_list(value, where, length=len(live))
+        return tuple(ck.as_float(x, f"{where}[{j}]") for j, x in enumerate(items))
+    if isinstance(live, list):
+        return live  # the parameter indices, already compared
+    if live is None or isinstance(live, bool):
+        return None if value is None else ck.as_bool(value, where)
+    if isinstance(live, int | float):
+        ck.as_float(value, where)
+        return value
+    return ck.as_str(value, where)
