@@ -17,7 +17,14 @@ from rgdsl.lang.check import analyse
 from rgdsl.lang.lower import lower
 from rgdsl.lang.parse import decode_source, parse_text
 
-__all__ = ["compile_bytes", "compile_source", "compile_tree", "read_source", "sort_diagnostics"]
+__all__ = [
+    "compile_bytes",
+    "compile_module",
+    "compile_source",
+    "compile_tree",
+    "read_source",
+    "sort_diagnostics",
+]
 
 
 def sort_diagnostics(diags: list[Diagnostic]) -> list[Diagnostic]:
@@ -62,6 +69,18 @@ def compile_tree(
     module, diags = parse_text(text, path=path)
     if module is None:
         return None, None, sort_diagnostics(diags)
+    grammar, diags = compile_module(module, text=text, path=path)
+    return module, grammar, diags
+
+
+def compile_module(
+    module: ast.Module, *, text: str | None = None, path: str = "<string>"
+) -> tuple[Grammar | None, list[Diagnostic]]:
+    """The stages after parsing (lower, then the analyses) on a syntax tree of ``text``.
+
+    The language server parses only the statements an edit changed and hands the tree here,
+    so what it reports is still exactly this pipeline's output.
+    """
     result = lower(module, path=path, text=text)
     diags = list(result.diagnostics)
     grammar = result.grammar
@@ -74,7 +93,7 @@ def compile_tree(
         )
         if any(d.is_error for d in diags):
             grammar = None
-    return module, grammar, sort_diagnostics(diags)
+    return grammar, sort_diagnostics(diags)
 
 
 def compile_bytes(data: bytes, *, path: str) -> tuple[Grammar | None, list[Diagnostic]]:
