@@ -19,6 +19,7 @@ N only), lists the designs and checks that all methods agree.
 from __future__ import annotations
 
 import click
+from rgdsl.cli.options import MAX_STEPS_LIMIT, STEPS
 
 from rgdsl.diag import ConfigError, DeriveError
 
@@ -31,7 +32,7 @@ def _fmt(counts: dict[int, int]) -> str:
 
 @click.command("count")
 @click.argument("grammar")
-@click.option("--max-steps", type=int, required=True, help="Step budget N.")
+@click.option("--max-steps", type=STEPS, required=True, help="Step budget N.")
 @click.option(
     "--method",
     type=click.Choice(["dp", "states"]),
@@ -52,14 +53,14 @@ def _fmt(counts: dict[int, int]) -> str:
 )
 @click.option(
     "--verify-steps",
-    type=int,
+    type=click.IntRange(0, MAX_STEPS_LIMIT),
     default=7,
     show_default=True,
     help="dp: first cross-check against the state search up to this many steps (0: skip).",
 )
 @click.option(
     "--max-states",
-    type=int,
+    type=click.IntRange(min=1),
     default=500_000,
     show_default=True,
     help="states: give up beyond this many distinct states (each costs ~1-2 ms).",

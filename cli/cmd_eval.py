@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import click
+from rgdsl.cli.options import SEED
 
 from rgdsl.diag import ConfigError, DesignFileError
 
@@ -85,7 +86,7 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
 @click.option("--rules", default=None, help="Derivation as rule names: a,b,c.")
 @click.option("--indices", default=None, help="Derivation as the original's rule indices.")
 @click.option("--terrain", default="flat", show_default=True, help="Terrain name or file.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Controller seed.")
+@click.option("--seed", type=SEED, default=0, show_default=True, help="Controller seed.")
 @click.option(
     "-j",
     "--threads",

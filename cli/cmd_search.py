@@ -14,7 +14,6 @@ keeps the length it started with, so a larger ``-n`` continues the same search.
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import sys
 import time
@@ -24,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import click
+from rgdsl.cli.options import SEED, STEPS
 
 from rgdsl.diag import ConfigError
 
@@ -83,21 +83,26 @@ def _terrain_hash(terrain: str) -> str:
 
 
 def parse_options(values: tuple[str, ...], config_type: type) -> dict[str, Any]:
-    """``--option KEY=VALUE`` pairs as typed values for the backend's Config dataclass."""
-    kinds = {f.name: f.type for f in fields(config_type)}
+    """``--option KEY=VALUE`` pairs as typed values for the backend's Config dataclass.
+
+    Text is read as ``--set`` reads it (:func:`rgdsl.settings.parse_value`); the ranges are
+    the Config's own, checked when it is built.
+    """
+    import typing
+
+    from rgdsl.settings import parse_value
+
+    kinds = typing.get_type_hints(config_type)
+    names = [f.name for f in fields(config_type)]
     out: dict[str, Any] = {}
     for item in values:
         key, sep, text = item.partition("=")
         key = key.strip()
-        if not sep or key not in kinds:
+        if not sep or key not in names:
             raise ConfigError(
-                f"--option {item!r}: expected KEY=VALUE with KEY one of {', '.join(kinds)}."
+                f"--option {item}: expected KEY=VALUE with KEY one of {', '.join(names)}."
             )
-        kind = str(kinds[key])
-        try:
-            out[key] = {"int": int, "float": float, "str": str}.get(kind, json.loads)(text)
-        except ValueError:
-            raise ConfigError(f"--option {item!r}: {text!r} is not a valid {kind}.") from None
+        out[key] = parse_value(text, kinds[key], name=key, what="--option")
     return out
 
 
@@ -138,7 +143,7 @@ def _version() -> str:
     required=True,
     help="Iterations to run (random/MCTS: valid results; GHS: evaluations).",
 )
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option(
     "-j",
     "--jobs",
@@ -170,7 +175,7 @@ def _version() -> str:
 )
 @click.option(
     "--depth",
-    type=click.IntRange(min=1),
+    type=STEPS,
     default=40,
     show_default=True,
     help="At most this many rules per design (the original's -d).",

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rgdsl.diag import ConfigError
+from rgdsl.settings import parse_value
 
 __all__ = ["FIR_TAPS", "MPPIConfig", "apply_overrides", "default_nthread"]
 
@@ -201,25 +202,12 @@ def _describe(hint: Any) -> str:
 
 
 def _parse_text(name: str, text: str, hint: Any) -> Any:
-    """Turn ``--set name=text`` into the field's type, or raise ConfigError."""
-    args = typing.get_args(hint)
-    try:
-        if hint is int:
-            return int(text)
-        if hint is float:
-            return float(text)
-        if typing.get_origin(hint) is tuple:
-            return tuple(float(x) for x in text.strip("()[] ").split(",") if x.strip())
-        if type(None) in args:
-            if text.strip().lower() in ("none", "null", "auto", ""):
-                return None
-            inner = next(a for a in args if a is not type(None))
-            return _parse_text(name, text, inner)
-    except ValueError:
-        raise ConfigError(
-            f"MPPI config field {name!r} must be {_describe(hint)}, got {text!r}."
-        ) from None
-    raise ConfigError(f"MPPI config field {name!r} cannot be set from text.")  # pragma: no cover
+    """Turn ``--set name=text`` into the field's type, or raise ConfigError.
+
+    The same reader as a search backend's ``--option`` (:func:`rgdsl.settings.parse_value`),
+    so both spell values alike (``false``/``False``, ``none``).
+    """
+    return parse_value(text, hint, name=name, what="MPPI config field")
 
 
 def apply_overrides(config: MPPIConfig, overrides: Mapping[str, Any]) -> MPPIConfig:
