@@ -24,6 +24,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from rgdsl.derive.attr_rules import (  # the one table of value rules, shared with design files
+    JOINT_RULES,
+    LINK_RULES,
+    MAX_MAGNITUDE,
+    MIN_AXIS_NORM,
+    MIN_DENSITY,
+    MIN_SIZE,
+    FieldRule,
+)
 from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
 
@@ -64,16 +73,6 @@ _DIMENSION_WORDS = {
 
 Kind = Literal["number", "enum", "bool", "vec3", "color", "rotation", "angle_pair"]
 
-#: Largest magnitude of any number, in SI units (m, rad, kg/m, N*m, or plain): far above any
-#: robot, far below where products of lengths and densities overflow.
-MAX_MAGNITUDE = 1e6
-#: Smallest link length and radius, in metres (1 mm).
-MIN_SIZE = 1e-3
-#: Smallest link density, in kg/m (1 g/m): a lighter link has a singular inertia.
-MIN_DENSITY = 1e-3
-#: Shortest hinge or rotation axis; a shorter one is too close to zero to have a direction.
-MIN_AXIS_NORM = 1e-6
-
 
 @dataclass(frozen=True)
 class AttrSpec:
@@ -89,28 +88,38 @@ class AttrSpec:
     minimum_text: str | None = None
 
 
+def _shared(
+    rules: dict[str, FieldRule],
+    field: str,
+    kind: Kind,
+    dimension: Dimension | None = None,
+    minimum_text: str | None = None,
+) -> AttrSpec:
+    """An attribute whose choices and bounds are the shared rule of its record field."""
+    rule = rules[field]
+    return AttrSpec(field, kind, dimension, rule.choices, rule.minimum, rule.positive, minimum_text)
+
+
 LINK_ATTRS: dict[str, AttrSpec] = {
-    "shape": AttrSpec("shape", "enum", choices=("capsule", "cylinder")),
-    "length": AttrSpec("length", "number", "length", minimum=MIN_SIZE, minimum_text="1 mm"),
-    "radius": AttrSpec("radius", "number", "length", minimum=MIN_SIZE, minimum_text="1 mm"),
-    "density": AttrSpec(
-        "density", "number", "linear_density", minimum=MIN_DENSITY, minimum_text="1 g/m"
-    ),
-    "friction": AttrSpec("friction", "number", minimum=0.0),
+    "shape": _shared(LINK_RULES, "shape", "enum"),
+    "length": _shared(LINK_RULES, "length", "number", "length", "1 mm"),
+    "radius": _shared(LINK_RULES, "radius", "number", "length", "1 mm"),
+    "density": _shared(LINK_RULES, "density", "number", "linear_density", "1 g/m"),
+    "friction": _shared(LINK_RULES, "friction", "number"),
     "color": AttrSpec("color", "color"),
-    "base": AttrSpec("base", "bool"),
+    "base": _shared(LINK_RULES, "base", "bool"),
 }
 
 JOINT_ATTRS: dict[str, AttrSpec] = {
-    "type": AttrSpec("type", "enum", choices=("hinge", "fixed", "free")),
-    "offset": AttrSpec("offset", "number"),
+    "type": _shared(JOINT_RULES, "type", "enum"),
+    "offset": _shared(JOINT_RULES, "offset", "number"),
     "rotation": AttrSpec("rotation", "rotation"),
-    "axis": AttrSpec("axis", "vec3"),
-    "kp": AttrSpec("kp", "number", minimum=0.0),
-    "kd": AttrSpec("kd", "number", minimum=0.0),
-    "torque": AttrSpec("torque", "number", "torque", positive=True),
-    "control": AttrSpec("control", "enum", choices=("position", "velocity")),
-    "limits": AttrSpec("limits", "angle_pair"),
+    "axis": _shared(JOINT_RULES, "axis", "vec3"),
+    "kp": _shared(JOINT_RULES, "kp", "number"),
+    "kd": _shared(JOINT_RULES, "kd", "number"),
+    "torque": _shared(JOINT_RULES, "torque", "number", "torque"),
+    "control": _shared(JOINT_RULES, "control", "enum"),
+    "limits": _shared(JOINT_RULES, "limits", "angle_pair"),
     "color": AttrSpec("color", "color"),
 }
 
