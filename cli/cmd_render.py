@@ -10,17 +10,33 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
+from rgdsl.diag import ConfigError
+
+if TYPE_CHECKING:
+    import numpy as np
+
 
 def _controls(path: Path) -> tuple[list, int]:
-    from rgdsl.diag import ConfigError
-
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise ConfigError(f"{path}: cannot read the controls JSON: {err}") from err
+    except OSError as err:
+        raise ConfigError(f"--controls {path}: cannot read the file ({err.strerror}).") from None
+    except UnicodeDecodeError:
+        raise ConfigError(
+            f"--controls {path}: not a text file (invalid UTF-8); pass the JSON written by "
+            f"`rgc eval -o FILE`."
+        ) from None
+    except json.JSONDecodeError as err:
+        raise ConfigError(
+            f"--controls {path}: not JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
+            f"pass the file written by `rgc eval -o FILE`."
+        ) from None
+    except RecursionError:
+        raise ConfigError(f"--controls {path}: the JSON is nested too deeply.") from None
     if not isinstance(data, dict) or not isinstance(data.get("controls"), list):
         raise ConfigError(
             f"{path}: expected a JSON object with a 'controls' list (T x nu), as `rgc eval` writes"
@@ -31,6 +47,33 @@ def _controls(path: Path) -> tuple[list, int]:
             f"{path}: 'control_interval' must be a positive integer, got {interval!r}"
         )
     return data["controls"], interval
+
+
+#: The most memory the frames of one video may take (they are all held before writing).
+MAX_VIDEO_BYTES = 2 * 1024**3
+
+
+def _check_video_size(seconds: float, fps: int, width: int, height: int) -> None:
+    frames = int(seconds * fps) + 1
+    size = frames * width * height * 3
+    if size > MAX_VIDEO_BYTES:
+        raise ConfigError(
+            f"--video: {frames:,} frames of {width}x{height} would take "
+            f"{size / 1024**3:.1f} GiB of memory, over the {MAX_VIDEO_BYTES // 1024**3} GiB "
+            f"limit; shorten it (--seconds) or lower --fps, --width or --height."
+        )
+
+
+def _control_array(rows: list, path: Path) -> np.ndarray:
+    import numpy as np
+
+    try:
+        return np.asarray(rows, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"--controls {path}: 'controls' must be a list of rows of numbers (T x nu), "
+            f"every row as long as the others."
+        ) from None
 
 
 @click.command("render")
@@ -69,9 +112,9 @@ def _controls(path: Path) -> tuple[list, int]:
     default=None,
     help="Video length (default: the controls' duration, or 4 s).",
 )
-@click.option("--width", type=click.IntRange(min=16), default=640, show_default=True)
-@click.option("--height", type=click.IntRange(min=16), default=480, show_default=True)
-@click.option("--fps", type=click.IntRange(min=1), default=30, show_default=True)
+@click.option("--width", type=click.IntRange(16, 8192), default=640, show_default=True)
+@click.option("--height", type=click.IntRange(16, 8192), default=480, show_default=True)
+@click.option("--fps", type=click.IntRange(1, 240), default=30, show_default=True)
 def render(
     design: Path,
     terrain_name: str,
@@ -92,8 +135,6 @@ def render(
     if video is not None:
         check_output(video, "--video", suffixes=(".gif", ".mp4"))
     select_gl_backend()
-    import numpy as np
-
     from rgdsl.envs import load_robot
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import compile_model
@@ -110,17 +151,19 @@ def render(
     robot = load_robot(design)
     model = compile_model(robot, load_terrain(terrain_name))
     config = RenderConfig(width=width, height=height, fps=fps)
+    controls, interval = None, 16
+    if video is not None:  # every input checked before the first picture is written
+        if controls_path is not None:
+            rows, interval = _controls(controls_path)
+            controls = _control_array(rows, controls_path)
+        if seconds is None:
+            seconds = len(controls) * interval * model.opt.timestep if controls is not None else 4.0
+        _check_video_size(seconds, fps, width, height)
     with atomic_output(output, "-o") as temp:
         write_image(temp, render_still(model, config))
     click.echo(f"wrote {output}", err=True)
-    if video is None:
+    if video is None or seconds is None:
         return
-    controls, interval = None, 16
-    if controls_path is not None:
-        rows, interval = _controls(controls_path)
-        controls = np.asarray(rows, dtype=float)
-    if seconds is None:
-        seconds = len(controls) * interval * model.opt.timestep if controls is not None else 4.0
     frames = render_rollout(
         model, controls=controls, control_interval=interval, seconds=seconds, config=config
     )

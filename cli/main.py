@@ -65,7 +65,11 @@ class LazyGroup(click.Group):
         try:
             return getattr(importlib.import_module(module_name), attr)
         except Exception as err:  # a broken plugin must not break `rgc --help`
-            click.echo(f"rgc: command {cmd_name!r} failed to load: {err}", err=True)
+            click.echo(
+                f"rgc: the command '{cmd_name}' ({target}) could not be loaded "
+                f"({type(err).__name__}: {err}); reinstall the package that provides it.",
+                err=True,
+            )
             return None
 
     def invoke(self, ctx: click.Context) -> object:

@@ -128,7 +128,20 @@ class EvalResult:
             )
         names = {f.name for f in dataclasses.fields(cls)}
         kwargs = {k: v for k, v in data.items() if k in names}
-        controls = np.asarray(kwargs.get("controls", []), float)
+        for key in ("reward", "valid"):
+            if key not in kwargs:
+                raise DesignFileError(
+                    f"{source}: the result has no {key!r} field; write it again with "
+                    f"`rgc eval -o FILE`."
+                )
+        _check_result_types(kwargs, source)
+        try:
+            controls = np.asarray(kwargs.get("controls", []), float)
+        except (TypeError, ValueError):
+            raise DesignFileError(
+                f"{source}: 'controls' must be a list of rows of numbers (T x nu), every row "
+                f"as long as the others."
+            ) from None
         kwargs["controls"] = controls.reshape(len(controls), -1) if controls.size else controls
         return cls(**kwargs)
 
@@ -138,19 +151,66 @@ class EvalResult:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as err:
-            raise DesignFileError(f"{source}: not valid JSON: {err}") from None
+            raise DesignFileError(
+                f"{source}: not JSON (line {err.lineno}, column {err.colno}: {err.msg}); "
+                f"evaluation results are written by `rgc eval -o FILE`."
+            ) from None
+        except RecursionError:
+            raise DesignFileError(f"{source}: the JSON is nested too deeply.") from None
         if not isinstance(data, dict):
             raise DesignFileError(f"{source}: expected a JSON object")
         return cls.from_dict(data, source=source)
+
+
+_NUMBER = (int, float)
+#: JSON types of the result fields a reader relies on, and how to say them
+_RESULT_TYPES: dict[str, tuple[tuple[type, ...], str]] = {
+    "reward": ((*_NUMBER, type(None)), "a number or null"),
+    "valid": ((bool,), "true or false"),
+    "reason": ((str,), "text"),
+    "terrain": ((str,), "text"),
+    "profile": ((str,), "text"),
+    "controller": ((str,), "text"),
+    "seed": ((int,), "an integer"),
+    "config": ((dict,), "an object"),
+    "sim_steps": ((int,), "an integer"),
+    "wall_time": (_NUMBER, "a number"),
+    "controls": ((list,), "a list of rows"),
+    "control_interval": ((int,), "an integer"),
+    "timestep": (_NUMBER, "a number"),
+    "timings": ((dict,), "an object"),
+    "design": ((str, type(None)), "text or null"),
+    "diverged_samples": ((int,), "an integer"),
+}
+
+
+def _check_result_types(values: Mapping[str, Any], source: str) -> None:
+    """A DesignFileError naming the first field of the wrong JSON type (bools are not numbers)."""
+    for key, (kinds, said) in _RESULT_TYPES.items():
+        if key not in values:
+            continue
+        value = values[key]
+        if (isinstance(value, bool) and bool not in kinds) or not isinstance(value, kinds):
+            raise DesignFileError(
+                f"{source}: the result's {key!r} must be {said}, got {json.dumps(value)[:40]}; "
+                f"write it again with `rgc eval -o FILE`."
+            )
+    if values.get("control_interval", 1) < 1:
+        raise DesignFileError(f"{source}: the result's 'control_interval' must be at least 1.")
 
 
 def load_result(path: str | Path) -> EvalResult:
     """Read an evaluation result written by ``rgc eval -o``."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise DesignFileError(f"{path}: cannot read the result file: {err.strerror}") from None
+    except UnicodeDecodeError:
+        raise DesignFileError(
+            f"{path}: not a text file (invalid UTF-8); evaluation results are written by "
+            f"`rgc eval -o FILE`."
+        ) from None
     return EvalResult.from_json(text, source=str(path))
 
 

@@ -150,3 +150,29 @@ def test_export_can_write_a_provenance_map(frozen_lake_design: Path, tmp_path: P
     mapping = json.loads(out.read_text())
     assert mapping["geom0"]["type_name"] == "body_segment" and mapping["geom0"]["link"] == 0
     assert all(mapping[f"motor{k}"]["rule"] for k in range(1, 14) if f"motor{k}" in mapping)
+
+
+def test_render_refuses_ragged_controls_before_writing_anything(
+    gl, frozen_lake_design: Path, tmp_path: Path
+) -> None:
+    bad = tmp_path / "ragged.json"
+    bad.write_text(json.dumps({"controls": [[0.1, 0.2], [0.3]], "control_interval": 16}))
+    result = rgc_subprocess(
+        "render", str(frozen_lake_design), "-o", "x.png", "--video", "v.gif",
+        "--controls", str(bad), "--width", "32", "--height", "32",
+        cwd=tmp_path, backend=gl,
+    )  # fmt: skip
+    assert result.returncode == 1 and "every row as long as the others" in result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "x.png").exists()
+
+
+def test_render_refuses_a_video_too_large_to_hold_before_writing_anything(
+    gl, frozen_lake_design: Path, tmp_path: Path
+) -> None:
+    result = rgc_subprocess(
+        "render", str(frozen_lake_design), "-o", "x.png", "--video", "v.gif",
+        "--seconds", "100000", "--width", "1024", "--height", "1024",
+        cwd=tmp_path, backend=gl,
+    )  # fmt: skip
+    assert result.returncode == 1 and "GiB limit" in result.stderr
+    assert not (tmp_path / "x.png").exists()
