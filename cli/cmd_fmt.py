@@ -64,7 +64,15 @@ def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
         elif check_only:
             click.echo(f"would reformat {path}")
         else:
-            path.write_text(out, encoding="utf-8")
+            from rgdsl.cli.paths import write_text
+
+            try:  # atomically: a failed write leaves the file as it was, never truncated
+                write_text(path, out, "rgc fmt")
+            except RgError as err:
+                click.echo(f"error: {err}", err=True)
+                failed += 1
+                changed -= 1
+                continue
             click.echo(f"reformatted {path}")
     if not show_diff:
         verb = "would be reformatted" if check_only else "reformatted"

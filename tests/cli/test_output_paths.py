@@ -234,3 +234,15 @@ def test_a_read_only_file_is_refused(tmp_path: Path) -> None:
     target.chmod(0o400)
     with pytest.raises(ConfigError, match="read-only"):
         check_output(target, "-o")
+
+
+def test_fmt_rewrites_in_place_keeping_permissions_and_no_temporary_file(tmp_path: Path) -> None:
+    source = tmp_path / "g.rg"
+    source.write_text(
+        "rg 1\ngrammar  g\nstart seed\nnode seed\nterminal node link\nrule grow: seed=>link\n"
+    )
+    source.chmod(0o640)
+    result = rgc("fmt", str(source))
+    assert result.exit_code == 0 and "reformatted" in result.output, result.output
+    assert "grammar g\n" in source.read_text() and source.stat().st_mode & 0o777 == 0o640
+    assert [p.name for p in tmp_path.iterdir()] == ["g.rg"]
