@@ -61,7 +61,8 @@ def plot(stores: tuple[Path, ...], output: Path) -> None:
             meta = store.meta
             rewards = [(r.iteration, r.reward) for r in store.iter_evaluations()]
             training = list(store.iter_training())
-        runs.append((f"{meta.backend} (seed {meta.seed}, {path.stem})", rewards, training))
+        label = f"{meta.backend} (seed {meta.seed}, {path.stem})"
+        runs.append((label.replace("$", r"\$"), rewards, training))  # stored text, not mathtext
     with_training = [r for r in runs if r[2]]
     ncols = 2 if with_training else 1
     fig, axes = plt.subplots(1, ncols, figsize=(6.5 * ncols, 4.5), squeeze=False)

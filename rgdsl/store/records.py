@@ -8,7 +8,7 @@ search. An :class:`EvaluationRecord` is written the moment its evaluation finish
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from datetime import UTC, datetime
 from typing import Any
 
@@ -63,9 +63,30 @@ class SearchMeta:
         return {k: json.dumps(v, sort_keys=True) for k, v in asdict(self).items()}
 
     @classmethod
-    def from_rows(cls, rows: dict[str, str]) -> SearchMeta:
-        known = cls.__dataclass_fields__
-        return cls(**{k: json.loads(v) for k, v in rows.items() if k in known})
+    def from_rows(cls, rows: dict[str, Any]) -> SearchMeta:
+        """The meta of a store's ``meta`` rows; ValueError naming the first bad key.
+
+        Unknown keys are ignored (a newer rgdsl may add some); every known key must hold JSON
+        of its field's type, and those without a default must be present.
+        """
+        values: dict[str, Any] = {}
+        for f in fields(cls):
+            if f.name not in rows:
+                if f.default is MISSING and f.default_factory is MISSING:
+                    raise ValueError(f"key {f.name!r} is missing")
+                continue
+            text = rows[f.name]
+            try:
+                value = json.loads(text)
+            except (TypeError, ValueError, RecursionError):
+                raise ValueError(f"key {f.name!r} does not hold JSON") from None
+            kind, what = _META_TYPES.get(f.name, (object, "a value"))
+            if not isinstance(value, kind) or isinstance(value, bool):
+                raise ValueError(f"key {f.name!r} should hold {what}")
+            values[f.name] = value
+        if values.get("batch", 1) < 1:
+            raise ValueError(f"key 'batch' holds {values['batch']}, not a batch size (>= 1)")
+        return cls(**values)
 
     def mismatches(self, other: SearchMeta) -> list[str]:
         """Human-readable differences in the identity fields (empty when compatible)."""
@@ -75,6 +96,22 @@ class SearchMeta:
             if _canon(mine) != _canon(theirs):
                 out.append(f"{name}: store has {_short(mine)}, this run has {_short(theirs)}")
         return out
+
+
+#: the JSON type of each meta key, and how a message names it
+_META_TYPES: dict[str, tuple[type, str]] = {
+    "grammar_name": (str, "a string"),
+    "grammar_hash": (str, "a string"),
+    "grammar_text": (str, "a string"),
+    "terrain": (str, "a string"),
+    "evaluator_config": (dict, "a JSON object"),
+    "search_config": (dict, "a JSON object"),
+    "backend": (str, "a string"),
+    "seed": (int, "an integer"),
+    "batch": (int, "an integer"),
+    "created": (str, "a string"),
+    "rgdsl_version": (str, "a string"),
+}
 
 
 def _canon(value: Any) -> str:

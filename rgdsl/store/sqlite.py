@@ -75,6 +75,15 @@ _EVAL_COLUMNS = (
     "eval_index, iteration, design_hash, rule_names, rule_indices, reward, reason, eval_seed, "
     "wall_time, worker, finished_at, reused_from, info"
 )
+_TRAINING_COLUMNS = "iteration, loss, prediction_error, epsilon"
+
+#: the columns each table must have (checked on open: a store of another schema is refused)
+_TABLES = {
+    "meta": ("key", "value"),
+    "evaluations": tuple(_EVAL_COLUMNS.split(", ")),
+    "checkpoints": ("next_index", "iterations_done", "backend", "created", "state"),
+    "training": tuple(_TRAINING_COLUMNS.split(", ")),
+}
 
 
 def _lock(path: Path) -> int | None:
@@ -208,12 +217,26 @@ class Store:
                 r[0]
                 for r in store._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
             }
-            if not {"meta", "evaluations", "checkpoints", "training"} <= tables:
+            if not set(_TABLES) <= tables:
                 raise StoreError(
                     f"{path}: not an rgdsl results store (an SQLite file without its tables). "
                     f"Pass the .sqlite file written by `rgc search --store`."
                 )
+            for table, columns in _TABLES.items():
+                have = {r[1] for r in store._conn.execute(f"PRAGMA table_info({table})")}
+                missing = [c for c in columns if c not in have]
+                if missing:
+                    raise StoreError(
+                        f"{path}: not an rgdsl results store of schema {SCHEMA_VERSION}: its "
+                        f"table {table!r} has no column {', '.join(map(repr, missing))}. Pass "
+                        f"the .sqlite file written by `rgc search --store`."
+                    )
             version = store._meta_value("schema_version")
+            if version is None:
+                raise StoreError(
+                    f"{path}: not an rgdsl results store (its meta table has no schema "
+                    f"version). Pass the .sqlite file written by `rgc search --store`."
+                )
             if version != SCHEMA_VERSION:
                 raise StoreError(
                     f"{path}: results store schema {version!r}, this rgdsl reads "
@@ -306,15 +329,31 @@ class Store:
 
     def _meta_value(self, key: str) -> Any:
         row = self._conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
-        return None if row is None else json.loads(row[0])
+        if row is None:
+            return None
+        try:
+            return json.loads(row[0])
+        except (TypeError, ValueError, RecursionError):
+            raise self._damaged_meta(f"key {key!r} holds {_show(row[0])}, not JSON") from None
 
     @property
     def meta(self) -> SearchMeta:
-        rows = dict(self._conn.execute("SELECT key, value FROM meta"))
+        rows = {
+            key: value
+            for key, value in self._rows("SELECT key, value FROM meta")
+            if isinstance(key, str)
+        }
         try:
             return SearchMeta.from_rows(rows)
-        except (TypeError, ValueError) as err:
-            raise StoreError(f"{self.path}: the store's meta table is damaged: {err}") from err
+        except ValueError as err:
+            raise self._damaged_meta(str(err)) from None
+
+    def _damaged_meta(self, problem: str) -> StoreError:
+        return StoreError(
+            f"{self.path}: the store's meta table is damaged: {problem}. The meta table says "
+            f"which search the store holds; restore the file from a copy, or start a new "
+            f"search with a different --store."
+        )
 
     # -- evaluations --------------------------------------------------------------------
 
@@ -344,25 +383,25 @@ class Store:
 
     def iter_evaluations(self, *, start: int = 0) -> Iterator[EvaluationRecord]:
         """Evaluations with ``eval_index >= start`` in index order (lazily)."""
-        cur = self._conn.execute(
+        for row in self._rows(
             f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE eval_index >= ? ORDER BY eval_index",
             (start,),
-        )
-        for row in cur:
-            yield _record(row)
+        ):
+            yield _record(self.path, row)
 
     def count_evaluations(self) -> int:
-        return self._conn.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+        return next(self._rows("SELECT COUNT(*) FROM evaluations"))[0]
 
     def find_cached(self, design_hash: str, eval_seed: int) -> EvaluationRecord | None:
         """An earlier evaluation of the same design with the same seed (this store's terrain
         and evaluator config are fixed), if any."""
-        row = self._conn.execute(
+        rows = self._rows(
             f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE design_hash = ? AND eval_seed = ? "
             "ORDER BY eval_index LIMIT 1",
             (design_hash, eval_seed),
-        ).fetchone()
-        return None if row is None else _record(row)
+        )
+        row = next(rows, None)
+        return None if row is None else _record(self.path, row)
 
     # -- checkpoints and training -------------------------------------------------------
 
@@ -380,13 +419,32 @@ class Store:
             )
 
     def last_checkpoint(self) -> Checkpoint | None:
-        row = self._conn.execute(
+        """The newest checkpoint row, its columns checked (the blob is the backend's to check)."""
+        rows = self._rows(
             "SELECT next_index, iterations_done, backend, state, created FROM checkpoints "
             "ORDER BY next_index DESC LIMIT 1"
-        ).fetchone()
+        )
+        row = next(rows, None)
         if row is None:
             return None
-        return Checkpoint(row[0], row[1], row[2], bytes(row[3]), row[4])
+        try:
+            state = row[3].encode("utf-8") if isinstance(row[3], str) else row[3]
+            if not isinstance(state, bytes):
+                raise _Bad(f"column 'state' holds {_show(row[3])}, not a checkpoint")
+            return Checkpoint(
+                _int(row[0], "next_index"),
+                _int(row[1], "iterations_done"),
+                _text(row[2], "backend"),
+                state,
+                _text(row[4], "created"),
+            )
+        except _Bad as err:
+            raise StoreError(
+                f"{self.path}: its checkpoint row (next_index {_show(row[0])}) is damaged: "
+                f"{err}. The evaluations are intact; delete the checkpoints (sqlite3 "
+                f"{self.path} 'DELETE FROM checkpoints') to resume by replaying from the "
+                f"first evaluation, or start a new search with a different --store."
+            ) from None
 
     def add_training(self, rec: TrainingRecord) -> None:
         with self._transaction():
@@ -396,10 +454,25 @@ class Store:
             )
 
     def iter_training(self) -> Iterator[TrainingRecord]:
-        for row in self._conn.execute("SELECT * FROM training ORDER BY iteration"):
-            yield TrainingRecord(*row)
+        for row in self._rows(f"SELECT {_TRAINING_COLUMNS} FROM training ORDER BY iteration"):
+            try:
+                yield TrainingRecord(
+                    _int(row[0], "iteration"),
+                    _real(row[1], "loss"),
+                    _real(row[2], "prediction_error"),
+                    None if row[3] is None else _real(row[3], "epsilon"),
+                )
+            except _Bad as err:
+                raise _damaged_row(self.path, "training", "iteration", row[0], err) from None
 
     # -- plumbing -----------------------------------------------------------------------
+
+    def _rows(self, sql: str, params: tuple[Any, ...] = ()) -> Iterator[tuple[Any, ...]]:
+        """The rows of a query, SQLite's errors (a corrupt page met mid-read) as StoreError."""
+        try:
+            yield from self._conn.execute(sql, params)
+        except sqlite3.DatabaseError as err:
+            raise _wrap(self.path, err) from err
 
     def _transaction(self) -> _Transaction:
         return _Transaction(self._conn, self.path)
@@ -511,22 +584,103 @@ def _is_blank(path: Path) -> bool:
         return False
 
 
-def _record(row: tuple[Any, ...]) -> EvaluationRecord:
-    return EvaluationRecord(
-        eval_index=row[0],
-        iteration=row[1],
-        design_hash=row[2],
-        rule_names=tuple(json.loads(row[3])),
-        rule_indices=tuple(json.loads(row[4])),
-        reward=row[5],
-        reason=row[6],
-        eval_seed=row[7],
-        wall_time=row[8],
-        worker=row[9],
-        finished_at=row[10],
-        reused_from=row[11],
-        info=json.loads(row[12]),
+class _Bad(ValueError):
+    """One column of a row holds what the store never writes (the message says which)."""
+
+
+def _record(path: Path, row: tuple[Any, ...]) -> EvaluationRecord:
+    """An evaluation row, every column checked: a store may come from anyone."""
+    try:
+        return EvaluationRecord(
+            eval_index=_int(row[0], "eval_index"),
+            iteration=_int(row[1], "iteration"),
+            design_hash=_text(row[2], "design_hash"),
+            rule_names=tuple(_json_list(row[3], "rule_names", str, "strings")),
+            rule_indices=tuple(_json_list(row[4], "rule_indices", int, "rule indices")),
+            reward=None if row[5] is None else _real(row[5], "reward"),
+            reason=_text(row[6], "reason"),
+            eval_seed=_int(row[7], "eval_seed"),
+            wall_time=_real(row[8], "wall_time"),
+            worker=_text(row[9], "worker"),
+            finished_at=_text(row[10], "finished_at"),
+            reused_from=None if row[11] is None else _int(row[11], "reused_from"),
+            info=_json_object(row[12], "info"),
+        )
+    except _Bad as err:
+        raise _damaged_row(path, "evaluations", "eval_index", row[0], err) from None
+
+
+def _damaged_row(path: Path, table: str, key: str, value: Any, err: _Bad) -> StoreError:
+    where = f"{key} = {value}" if _is_int(value) else f"{key} {_show(value)}"
+    fix = (
+        f"delete that row (sqlite3 {path} 'DELETE FROM {table} WHERE {key} = {value}')"
+        if _is_int(value)
+        else "delete that row"
     )
+    return StoreError(
+        f"{path}: row {where} of table {table!r} is damaged: {err}. Restore the file from a "
+        f"copy, or {fix}."
+    )
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _int(value: Any, column: str) -> int:
+    if not _is_int(value):
+        raise _Bad(f"column {column!r} holds {_show(value)}, not an integer")
+    return value
+
+
+def _real(value: Any, column: str) -> float:
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise _Bad(f"column {column!r} holds {_show(value)}, not a number")
+    return float(value)
+
+
+def _text(value: Any, column: str) -> str:
+    if not isinstance(value, str):
+        raise _Bad(f"column {column!r} holds {_show(value)}, not text")
+    return value
+
+
+def _json(value: Any, column: str) -> Any:
+    try:
+        return json.loads(_text(value, column))
+    except (ValueError, RecursionError) as err:
+        if isinstance(err, _Bad):
+            raise
+        raise _Bad(f"column {column!r} is not valid JSON ({str(err)[:120]})") from None
+
+
+def _json_list(value: Any, column: str, kind: type, what: str) -> list[Any]:
+    items = _json(value, column)
+    if not isinstance(items, list) or not all(
+        isinstance(x, kind) and not isinstance(x, bool) and (kind is not int or x >= 0)
+        for x in items
+    ):
+        raise _Bad(f"column {column!r} holds {_show(value)}, not a JSON list of {what}")
+    return items
+
+
+def _json_object(value: Any, column: str) -> dict[str, Any]:
+    obj = _json(value, column)
+    if not isinstance(obj, dict):
+        raise _Bad(f"column {column!r} holds {_show(value)}, not a JSON object")
+    return obj
+
+
+def _show(value: Any) -> str:
+    """A stored value as a message shows it (short, and never a Python repr of a blob)."""
+    if value is None:
+        return "NULL"
+    if isinstance(value, bytes):
+        return f"a blob of {len(value)} bytes"
+    if isinstance(value, str):
+        text = value if len(value) <= 40 else value[:37] + "..."
+        return f"the text {json.dumps(text)}"
+    return f"the number {value}"
 
 
 def _wrap(path: Path, err: sqlite3.DatabaseError) -> StoreError:

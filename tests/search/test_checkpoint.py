@@ -230,9 +230,7 @@ def test_a_damaged_checkpoint_is_a_clear_store_error(
     assert detail in text
 
 
-def test_a_store_without_checkpoints_resumes_by_replaying_from_the_start(
-    space, new_store
-) -> None:
+def test_a_store_without_checkpoints_resumes_by_replaying_from_the_start(space, new_store) -> None:
     """What the damaged-checkpoint error offers: drop the checkpoints, resume exactly."""
     ref_backend = _backend("mcts", space)
     ref = new_store(ref_backend, name="ref.sqlite")
