@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
+from local_ray import LocalCluster
 
 from rgdsl.search import SearchBackend
 from rgdsl.search.toy import ToySpace
@@ -50,3 +54,34 @@ def new_store(tmp_path: Path) -> Callable[..., Store]:
 @pytest.fixture
 def make_meta() -> Callable[..., SearchMeta]:
     return meta_for
+
+
+@pytest.fixture(scope="session")
+def ray_cluster() -> Iterator[LocalCluster]:
+    """A real Ray cluster for the whole session: a head and a worker node, one CPU each.
+
+    Ray is in the test extra, so in CI (``CI=true``) a missing Ray fails rather than skips.
+    The folder is short (Ray's socket paths must fit in 107 bytes) and removed afterwards.
+    """
+    if os.environ.get("CI") != "true":
+        pytest.importorskip("ray")
+    root = Path(tempfile.mkdtemp(prefix="rgray-"))
+    cluster = LocalCluster(root)
+    try:
+        yield cluster.start()
+    finally:
+        cluster.stop()
+        shutil.rmtree(root, ignore_errors=True)
+
+
+@pytest.fixture
+def on_ray_cluster(
+    ray_cluster: LocalCluster, monkeypatch: pytest.MonkeyPatch
+) -> Iterator[LocalCluster]:
+    """RAY_ADDRESS names the session's cluster; the test's Ray connection is closed after it."""
+    import ray
+
+    monkeypatch.setenv("RAY_ADDRESS", ray_cluster.address)
+    yield ray_cluster
+    if ray.is_initialized():
+        ray.shutdown()

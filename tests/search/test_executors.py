@@ -50,8 +50,7 @@ def test_rgc_search_with_an_unknown_executor_exits_with_a_message(tmp_path) -> N
     assert not (tmp_path / "s").exists()
 
 
-def test_a_ray_search_finds_what_a_serial_one_finds(space, new_store) -> None:
-    pytest.importorskip("ray")
+def test_a_ray_search_finds_what_a_serial_one_finds(space, new_store, on_ray_cluster) -> None:
     serial = new_store(_random(space), batch=2, name="serial.sqlite")
     run_search(
         _random(space),
