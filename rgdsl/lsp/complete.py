@@ -14,8 +14,9 @@ Files being typed rarely parse, so the context is read from the text before the 
   ``key:`` its valid values (enum words, ``true``/``false``, an example with its unit), or
   after a number the units of that attribute's dimension.
 
-Names come from the last version of the file that parsed, so completion keeps working while
-the current text is broken.
+Names come from the file's intact statements (:func:`rgdsl.lsp.incremental.salvage`) and
+the rule's node names from its tokens, so completion keeps working while the current
+statement is broken.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from rgdsl.lang.parse import get_parser
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
 from rgdsl.lsp.describe import DIMENSION_UNITS, attr_schema, spec_text
 from rgdsl.lsp.index import Index
-from rgdsl.lsp.salvage import EXPECTS_NAME, statement_keywords
+from rgdsl.lsp.statements import EXPECTS_NAME, statement_keywords
 
 __all__ = ["complete", "keyword_terminals"]
 

@@ -27,10 +27,10 @@ from rgdsl.lsp.analysis import Analysis, analyse_text
 from rgdsl.lsp.complete import complete
 from rgdsl.lsp.convert import to_lsp
 from rgdsl.lsp.hover import DesignCounts, attribute_hover, hover_text
+from rgdsl.lsp.incremental import ParseCache
 from rgdsl.lsp.index import Index, Ref
 from rgdsl.lsp.outline import document_symbols
 from rgdsl.lsp.rename import RenameRefused, check_renamable, rename_spans
-from rgdsl.lsp.salvage import ChunkCache
 
 __all__ = ["DEFAULT_DEBOUNCE_MS", "RgLanguageServer", "create_server"]
 
@@ -43,10 +43,9 @@ class Workspace:
 
     debounce_s: float = DEFAULT_DEBOUNCE_MS / 1000
     analyses: dict[str, Analysis] = field(default_factory=dict)
-    last_index: dict[str, Index] = field(default_factory=dict)
     pending: dict[str, asyncio.Task[None]] = field(default_factory=dict)
     counts: DesignCounts = field(default_factory=DesignCounts)
-    chunks: ChunkCache = field(default_factory=ChunkCache)
+    trees: ParseCache = field(default_factory=ParseCache)
 
 
 class RgLanguageServer(LanguageServer):
@@ -73,15 +72,13 @@ class RgLanguageServer(LanguageServer):
             path=self._path(uri),
             version=doc.version,
             encoding=self._encoding(),
-            cache=self.state.chunks,
+            trees=self.state.trees,
         )
         self._store(uri, a)
         return a
 
     def _store(self, uri: str, a: Analysis) -> None:
         self.state.analyses[uri] = a
-        if a.index is not None:
-            self.state.last_index[uri] = a.index
 
     def publish(self, uri: str, a: Analysis) -> None:
         self.text_document_publish_diagnostics(
@@ -106,10 +103,10 @@ class RgLanguageServer(LanguageServer):
         cached = self.state.analyses.get(uri)
         if cached is None or cached.version != version or cached.text != text:
             loop = asyncio.get_running_loop()
-            path, enc, chunks = self._path(uri), self._encoding(), self.state.chunks
+            path, enc, trees = self._path(uri), self._encoding(), self.state.trees
             cached = await loop.run_in_executor(
                 None,
-                lambda: analyse_text(text, path=path, version=version, encoding=enc, cache=chunks),
+                lambda: analyse_text(text, path=path, version=version, encoding=enc, trees=trees),
             )
             current = self.workspace.get_text_document(uri)
             if current.version != version or current.source != text:
@@ -186,7 +183,6 @@ def create_server() -> RgLanguageServer:
         if task is not None:
             task.cancel()
         ls.state.analyses.pop(uri, None)
-        ls.state.last_index.pop(uri, None)
         ls.text_document_publish_diagnostics(
             types.PublishDiagnosticsParams(uri=uri, diagnostics=[])
         )
@@ -270,8 +266,7 @@ def create_server() -> RgLanguageServer:
     def completion(ls: RgLanguageServer, params: types.CompletionParams) -> types.CompletionList:
         uri = params.text_document.uri
         a = ls.analyse(uri)
-        index = a.index or ls.state.last_index.get(uri)
-        items = complete(a.text, a.lines.offset_at(params.position), index)
+        items = complete(a.text, a.lines.offset_at(params.position), a.index)
         return types.CompletionList(is_incomplete=False, items=items)
 
     @server.feature(
