@@ -19,9 +19,11 @@ _KINDS = {"grammars": ".rg", "terrains": ".toml"}
 
 def shipped_dir(kind: str) -> Path:
     """The folder holding the shipped files of ``kind`` (``"grammars"`` or ``"terrains"``)."""
-    import rgdsl
-
-    here = Path(rgdsl.__file__).resolve().parent
+    # this module's own file, not ``rgdsl.__file__``: where a folder named ``rgdsl`` (even an
+    # empty one) lies on sys.path before the installed package, as the working directory does
+    # in Ray workers, ``rgdsl`` imports as a namespace package whose ``__file__`` is None,
+    # while its modules, this one included, still load from the installed package
+    here = Path(__file__).resolve().parent
     for candidate in (here / kind, here.parent / kind):
         if candidate.is_dir() and any(candidate.glob(f"*{_KINDS[kind]}")):
             return candidate
