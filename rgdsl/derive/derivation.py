@@ -18,6 +18,7 @@ import numpy as np
 from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.design import initial_graph, is_complete
 from rgdsl.derive.grammar import Grammar
+from rgdsl.derive.limits import MAX_DERIVATION_STEPS, MAX_DERIVED_NODES
 from rgdsl.derive.match import (
     HostIndex,
     Match,
@@ -92,15 +93,36 @@ def _nth_applicable(rule: Rule, G: nx.MultiDiGraph, index: int) -> Match | None:
     return None
 
 
+def _check_size(grammar: Grammar, G: nx.MultiDiGraph, number: int) -> None:
+    if len(G) > MAX_DERIVED_NODES:
+        raise DeriveError(
+            f"step {number}: the design has grown to {len(G)} nodes, more than the "
+            f"{MAX_DERIVED_NODES} a derivation may make (deriving costs time quadratic in the "
+            f"design's size); grammar {grammar.name!r} grows designs without bound here. "
+            f"Use fewer steps, or a grammar whose rules do not multiply nonterminals"
+        )
+
+
+def _check_steps(grammar: Grammar, number: int) -> None:
+    if number > MAX_DERIVATION_STEPS:
+        raise DeriveError(
+            f"step {number}: a derivation has at most {MAX_DERIVATION_STEPS} steps (the limit "
+            f"of a grammar's max_steps); grammar {grammar.name!r} cannot derive this"
+        )
+
+
 def iter_derivation(
     grammar: Grammar, steps: Iterable[Step]
 ) -> Iterator[tuple[int, Step, Match, nx.MultiDiGraph]]:
     """Lazily yield ``(step number from 1, step, match used, graph after the step)``.
 
-    Raises :class:`NoMatchError` naming the step and rule when a step's match does not exist.
+    Raises :class:`NoMatchError` naming the step and rule when a step's match does not exist,
+    and :class:`DeriveError` past :data:`~rgdsl.derive.limits.MAX_DERIVATION_STEPS` steps or
+    :data:`~rgdsl.derive.limits.MAX_DERIVED_NODES` nodes.
     """
     G = initial_graph(grammar)
     for number, step in enumerate(steps, start=1):
+        _check_steps(grammar, number)
         rule = _rule(grammar, step.rule, number)
         match = _nth_applicable(rule, G, step.match)
         if match is None:
@@ -111,6 +133,7 @@ def iter_derivation(
                 f"or was edited"
             )
         G = apply_rule(G, rule, match, step=number, check=False)
+        _check_size(grammar, G, number)
         yield number, step, match, G
 
 
@@ -123,7 +146,17 @@ def derive(grammar: Grammar, steps: Iterable[Step]) -> nx.MultiDiGraph:
 
 
 def replay(grammar: Grammar, derivation: Derivation, *, force: bool = False) -> nx.MultiDiGraph:
-    """Replay a recorded derivation, refusing one made with another grammar unless ``force``."""
+    """Replay a recorded derivation, refusing one made with another grammar unless ``force``.
+
+    A derivation longer than the grammar's ``max_steps`` is refused even with ``force``: the
+    grammar bounds its designs, and a recorded derivation is no way around that.
+    """
+    if len(derivation.steps) > grammar.max_steps:
+        raise DeriveError(
+            f"the derivation has {len(derivation.steps)} steps, more than grammar "
+            f"{grammar.name!r} allows (max_steps {grammar.max_steps}); it was not made by "
+            f"this grammar, or was edited"
+        )
     if not force and derivation.grammar_name != grammar.name:
         raise DeriveError(
             f"the derivation belongs to grammar {derivation.grammar_name!r}, not "
@@ -143,6 +176,7 @@ def replay_indices(grammar: Grammar, indices: Sequence[int]) -> Derivation:
     G = initial_graph(grammar)
     steps = []
     for number, index in enumerate(indices, start=1):
+        _check_steps(grammar, number)
         if not 0 <= index < len(grammar.rules):
             raise DeriveError(
                 f"step {number}: rule index {index} is out of range; grammar "
@@ -156,6 +190,7 @@ def replay_indices(grammar: Grammar, indices: Sequence[int]) -> Derivation:
                 f"the sequence does not fit grammar {grammar.name!r}"
             )
         G = apply_rule(G, rule, match, step=number, check=False)
+        _check_size(grammar, G, number)
         steps.append(Step(rule.name, 0))
     return Derivation.for_grammar(grammar, steps)
 
@@ -179,9 +214,17 @@ def random_derivation(
 
     Stops when the design is complete, no rule applies, or after ``max_steps`` steps
     (default: the grammar's ``max_steps``). The result may therefore be partial; check with
-    :func:`~rgdsl.derive.design.is_complete` on the derived graph.
+    :func:`~rgdsl.derive.design.is_complete` on the derived graph. Raises
+    :class:`DeriveError` when ``max_steps`` exceeds
+    :data:`~rgdsl.derive.limits.MAX_DERIVATION_STEPS` or the design grows past
+    :data:`~rgdsl.derive.limits.MAX_DERIVED_NODES` nodes (a supercritical grammar).
     """
     limit = grammar.max_steps if max_steps is None else max_steps
+    if limit > MAX_DERIVATION_STEPS:
+        raise DeriveError(
+            f"a random derivation of up to {limit} steps was asked for; the limit is "
+            f"{MAX_DERIVATION_STEPS} steps (the largest max_steps a grammar may declare)"
+        )
     G = initial_graph(grammar)
     steps = []
     while len(steps) < limit and not is_complete(G):
@@ -196,4 +239,5 @@ def random_derivation(
         rule, m = options[int(rng.integers(len(options)))]
         G = apply_rule(G, rule, m, step=len(steps) + 1, check=False)
         steps.append(Step(rule.name, 0))
+        _check_size(grammar, G, len(steps))
     return Derivation.for_grammar(grammar, steps)

@@ -19,8 +19,10 @@ import networkx as nx
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.derivation import Derivation, Step, replay
 from rgdsl.derive.design import from_records, is_complete, ordered_edges
+from rgdsl.derive.design_check import Invalid, check_content, json_depth
 from rgdsl.derive.grammar import Grammar
 from rgdsl.derive.hashing import canonical_hash
+from rgdsl.derive.limits import MAX_DESIGN_FILE_BYTES, MAX_JSON_DEPTH
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
 from rgdsl.diag import DeriveError, DesignFileError
 
@@ -90,12 +92,14 @@ def _tuples(values: dict, names: tuple[str, ...]) -> dict:
 
 
 def graph_from_dict(data: dict) -> nx.MultiDiGraph:
-    """Inverse of :func:`graph_to_dict`; raises ``KeyError``/``TypeError`` on a bad section."""
+    """Inverse of :func:`graph_to_dict`, for a section that passed
+    :func:`~rgdsl.derive.design_check.check_graph` (otherwise ``KeyError``/``TypeError``)."""
     nodes = []
     for n in data["nodes"]:
         link = None if n["link"] is None else LinkAttrs(**_tuples(n["link"], ("color",)))
         prov = {k: n[k] for k in ("rule", "step") if k in n}
-        nodes.append((NodeLabel(n["symbol"], link, type_name=n.get("type")), n["name"], prov))
+        label = NodeLabel(n["symbol"], link, type_name=n.get("type"))
+        nodes.append((label, n.get("name", ""), prov))
     edges = []
     vec = ("rotation_axis", "axis", "limits", "color")
     for e in sorted(data["edges"], key=lambda e: e["key"]):
@@ -138,9 +142,26 @@ def _fail(path: str, problem: str, fix: str) -> DesignFileError:
 
 def _read(path: str) -> dict:
     try:
-        text = Path(path).read_text()
+        with open(path, "rb") as f:
+            raw = f.read(MAX_DESIGN_FILE_BYTES + 1)
     except OSError as err:
         raise _fail(path, f"cannot read the file ({err.strerror})", "Check the path.") from None
+    if len(raw) > MAX_DESIGN_FILE_BYTES:
+        raise _fail(
+            path,
+            f"the file is larger than the limit of {MAX_DESIGN_FILE_BYTES // 2**20} MiB for "
+            f"design files",
+            "A design of 100,000 nodes takes about 85 MB; this is not a design file",
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        raise _fail(
+            path,
+            f"not UTF-8 text (byte {err.start + 1}, line {line}: {err.reason})",
+            "Design files are UTF-8 JSON written by `rgc derive -o FILE`; re-create it",
+        ) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as err:
@@ -149,6 +170,19 @@ def _read(path: str) -> dict:
             f"not JSON (line {err.lineno}, column {err.colno}: {err.msg})",
             "Design files are written by `rgc derive -o FILE`; re-create it",
         ) from None
+    except (RecursionError, ValueError) as err:
+        what = "nested too deeply" if isinstance(err, RecursionError) else str(err)
+        raise _fail(
+            path,
+            f"not JSON rgdsl can read ({what})",
+            "Design files are written by `rgc derive -o FILE`; re-create it",
+        ) from None
+    if json_depth(data) > MAX_JSON_DEPTH:
+        raise _fail(
+            path,
+            f"its JSON is nested more than {MAX_JSON_DEPTH} levels deep (a design file needs 5)",
+            "This is not a design file; pass one written by `rgc derive -o FILE`",
+        )
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise _fail(
             path,
@@ -158,24 +192,26 @@ def _read(path: str) -> dict:
     if data.get("version") != VERSION:
         raise _fail(
             path,
-            f"design file version {data.get('version')!r} is not supported (this rgdsl reads "
-            f"version {VERSION})",
+            f"design file version {_shown(data.get('version'))} is not supported (this rgdsl "
+            f"reads version {VERSION})",
             "Re-derive it with this rgdsl, or use the rgdsl version that wrote it",
         )
+    try:
+        check_content(data)
+    except Invalid as bad:
+        raise _fail(path, f"{bad.where} {bad.problem}", bad.fix) from None
     return data
 
 
+def _shown(x: object) -> str:
+    text = repr(x)
+    return text if len(text) <= 40 else text[:30] + "..."
+
+
 def _derivation(path: str, data: dict) -> Derivation:
-    try:
-        g = data["grammar"]
-        steps = tuple(Step(str(s["rule"]), int(s["match"])) for s in data["derivation"])
-        return Derivation(str(g["name"]), str(g["hash"]), steps)
-    except (KeyError, TypeError, ValueError) as err:
-        raise _fail(
-            path,
-            f"malformed grammar or derivation section ({err!r})",
-            "Re-create the file with `rgc derive -o FILE`",
-        ) from None
+    g = data["grammar"]
+    steps = tuple(Step(s["rule"], s["match"]) for s in data["derivation"])
+    return Derivation(g["name"], g["hash"], steps)
 
 
 def load_design(
@@ -238,14 +274,7 @@ def load_design(
                 "The file was edited; re-derive it",
             )
     else:
-        try:
-            G = graph_from_dict(data["graph"])
-        except (KeyError, TypeError, ValueError) as err:
-            raise _fail(
-                p,
-                f"malformed graph section ({err!r})",
-                "Re-create the file with `rgc derive -o FILE`",
-            ) from None
+        G = graph_from_dict(data["graph"])
         if canonical_hash(G) != data.get("design_hash"):
             raise _fail(
                 p,
