@@ -22,7 +22,7 @@ from typing import Any
 from rgdsl.diag import ConfigError
 from rgdsl.settings import parse_value
 
-__all__ = ["FIR_TAPS", "MPPIConfig", "apply_overrides", "default_nthread"]
+__all__ = ["FIR_TAPS", "SIZE_LIMITS", "MPPIConfig", "apply_overrides", "default_nthread"]
 
 #: RoboGrammar's low-pass noise filter (pass < 2 Hz, stop > 4 Hz at 15 Hz control rate).
 FIR_TAPS: tuple[float, ...] = (
@@ -32,6 +32,28 @@ FIR_TAPS: tuple[float, ...] = (
     0.3239870556899027,
     0.10422766377112629,
 )
+
+
+#: Upper bounds of the fields that size the controller's arrays, checked before anything is
+#: allocated (``--set horizon=1000000000`` once asked for 74.5 GiB). Each is far above the
+#: original's value; a terrain's ``[control] horizon`` has the same bound
+#: (``rgdsl.terrain.format.MAX_HORIZON``).
+SIZE_LIMITS: dict[str, int] = {
+    "horizon": 1024,
+    "interval": 1000,
+    "episode": 100_000,
+    "first_samples": 65_536,
+    "samples": 65_536,
+    "fir_taps": 64,
+}
+_ORIGINAL_SIZES = {
+    "horizon": "16, 32 on the wall terrain",
+    "interval": 16,
+    "episode": 128,
+    "first_samples": 512,
+    "samples": 64,
+    "fir_taps": "5 taps",
+}
 
 
 def default_nthread() -> int:
@@ -120,6 +142,14 @@ class MPPIConfig:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ConfigError(f"MPPI config field {name!r} must be positive.")
+        for name, limit in SIZE_LIMITS.items():
+            size = len(getattr(self, name)) if name == "fir_taps" else getattr(self, name)
+            if size > limit:
+                raise ConfigError(
+                    f"MPPI config field {name!r} is {size}, above its limit of {limit} "
+                    f"(the controller allocates arrays of this size before it starts; the "
+                    f"original uses {_ORIGINAL_SIZES[name]})."
+                )
         if self.horizon % 2:
             raise ConfigError(
                 f"MPPI config field 'horizon' must be even (history periods use H/2), "
