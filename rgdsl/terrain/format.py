@@ -18,6 +18,7 @@ of the friction *product*), ``seed``, ``name``, ``color``. Sections: ``[control]
 
 from __future__ import annotations
 
+import math
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -25,7 +26,30 @@ from typing import Any
 
 from rgdsl.diag import Diagnostic, Severity, Span, TerrainError
 
-__all__ = ["GENERATORS", "SCHEMA", "Box", "Terrain", "parse_terrain"]
+__all__ = [
+    "GENERATORS",
+    "MAX_BOXES",
+    "MAX_COORDINATE",
+    "MAX_HORIZON",
+    "MAX_TERRAIN_BYTES",
+    "MIN_HALF_EXTENT",
+    "SCHEMA",
+    "Box",
+    "Terrain",
+    "parse_terrain",
+]
+
+#: Limits of a terrain file, checked before any box is generated (``docs/terrains.md``).
+#: Size of the file itself.
+MAX_TERRAIN_BYTES = 1024 * 1024
+#: Boxes of one terrain, written and generated together (the shipped ones have at most 42).
+MAX_BOXES = 10_000
+#: Largest magnitude of any number in metres (centres, extents, generator parameters).
+MAX_COORDINATE = 10_000.0
+#: Smallest half extent of a box, written or generated; MuJoCo cannot collide a thinner one.
+MIN_HALF_EXTENT = 1e-4
+#: Largest ``[control] horizon``: the bound of ``MPPIConfig.horizon`` (rgdsl.control.config).
+MAX_HORIZON = 1024
 
 Vec3 = tuple[float, float, float]
 Rgba = tuple[float, float, float, float]
@@ -225,6 +249,17 @@ class _Checker:
                 )
                 continue
             kind, _, doc = schema[key]
+            bad = _bad_number(value)
+            if bad is not None:
+                self.error(
+                    CODE_VALUE,
+                    f"{_path(table, index, key)} {bad}",
+                    table,
+                    index,
+                    key,
+                    f"{key} is {doc}",
+                )
+                continue
             converted = _convert(kind, value)
             if converted is None:
                 self.error(
@@ -264,6 +299,27 @@ _KIND_TEXT = {
 }
 
 
+def _path(table: str, index: int, key: str | None) -> str:
+    """The TOML key path of a value, as messages name it (``box[2].half_extents``)."""
+    head = f"{table}[{index}]" if table in _ARRAY_TABLES else table
+    if key is None:
+        return head or "the top level"
+    return f"{head}.{key}" if head else key
+
+
+def _bad_number(value: Any) -> str | None:
+    """Why a number (or a list of numbers) is unusable: not finite, or beyond the limit."""
+    items = value if isinstance(value, list) else [value]
+    for item in items:
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            continue
+        if not math.isfinite(item):
+            return f"must be a finite number, got {item}"
+        if abs(item) > MAX_COORDINATE and not isinstance(item, int):
+            return f"must lie within ±{MAX_COORDINATE:g}, got {item:g}"
+    return None
+
+
 def _number(value: Any) -> float | None:
     if isinstance(value, bool) or not isinstance(value, int | float):
         return None
@@ -298,8 +354,28 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
     """Parse and validate terrain TOML ``text``; raises :class:`TerrainError` on any problem."""
     from rgdsl.terrain.build import generate_boxes
 
+    if len(text) > MAX_TERRAIN_BYTES:
+        diag = Diagnostic(
+            CODE_VALUE,
+            Severity.ERROR,
+            f"the terrain file has {len(text)} characters, more than the limit of "
+            f"{MAX_TERRAIN_BYTES // 1024} KiB",
+            Span(path, 1, 1),
+            help="a terrain is a few boxes and generators; use [ridges]/[gaps]/[steps]/[slalom] "
+            "for many boxes",
+        )
+        raise TerrainError(str(diag), [diag])
     try:
         data = tomllib.loads(text)
+    except RecursionError:
+        diag = Diagnostic(
+            CODE_SYNTAX,
+            Severity.ERROR,
+            "not valid TOML for a terrain: its arrays or tables are nested too deeply",
+            Span(path, 1, 1),
+            help="terrain values are numbers and lists of numbers; see docs/terrains.md",
+        )
+        raise TerrainError(str(diag), [diag]) from None
     except tomllib.TOMLDecodeError as err:
         match = re.search(r"line (\d+), column (\d+)", str(err))
         span = Span(path, int(match.group(1)), int(match.group(2))) if match else Span(path, 1, 1)
@@ -349,6 +425,9 @@ def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None)
         raise TerrainError(f"{first}{suffix}", checker.diagnostics)
     terrain_name = top["name"] or name or "terrain"
     boxes = generate_boxes(top, sections)
+    _check_boxes(checker, boxes, sections)
+    if checker.diagnostics:
+        raise TerrainError(str(checker.diagnostics[0]), checker.diagnostics)
     names = [b.name for b in boxes]
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
@@ -384,21 +463,23 @@ def _check_values(checker: _Checker, top: dict[str, Any], sections: dict[str, An
             CODE_VALUE, "seed must be in [0, 2**32)", "", 0, "seed", "numpy's RandomState range"
         )
     horizon = sections.get("control", {}).get("horizon")
-    if horizon is not None and horizon < 1:
+    if horizon is not None and not (1 <= horizon <= MAX_HORIZON and horizon % 2 == 0):
         checker.error(
             CODE_VALUE,
-            "horizon must be at least 1",
+            f"control.horizon must be an even number from 2 to {MAX_HORIZON}, got {horizon}",
             "control",
             0,
             "horizon",
-            "the wall task uses 32",
+            "the MPPI horizon is in control steps (the original uses 16, and 32 on the wall "
+            "task); MPPI needs it even",
         )
+    _check_counts(checker, sections)
     for index, box in enumerate(sections.get("box", [])):
         half = box.get("half_extents")
-        if isinstance(half, tuple) and not all(h > 0 for h in half):
+        if isinstance(half, tuple) and not all(h >= MIN_HALF_EXTENT for h in half):
             checker.error(
                 CODE_VALUE,
-                "half_extents must all be positive",
+                f"box[{index}].half_extents must all be at least {MIN_HALF_EXTENT:g} m",
                 "box",
                 index,
                 "half_extents",
@@ -410,7 +491,12 @@ def _check_values(checker: _Checker, top: dict[str, Any], sections: dict[str, An
             continue
         if isinstance(params.get("count"), int) and params["count"] < 0:
             checker.error(
-                CODE_VALUE, "count must be non-negative", table, 0, "count", "use 0 for none"
+                CODE_VALUE,
+                f"{table}.count must be non-negative",
+                table,
+                0,
+                "count",
+                "use 0 for none",
             )
         for key, value in params.items():
             if (
@@ -418,11 +504,122 @@ def _check_values(checker: _Checker, top: dict[str, Any], sections: dict[str, An
                 and isinstance(value, float)
                 and value < 0
             ):
-                checker.error(CODE_VALUE, f"{key} must be non-negative", table, 0, key, "")
-            if key == "half_extents" and isinstance(value, tuple) and not all(h > 0 for h in value):
-                checker.error(CODE_VALUE, "half_extents must all be positive", table, 0, key, "")
+                checker.error(
+                    CODE_VALUE,
+                    f"{table}.{key} must be non-negative, got {value:g}",
+                    table,
+                    0,
+                    key,
+                    f"{key} is {SCHEMA[table][key][2]}",
+                )
+            if (
+                key == "half_extents"
+                and isinstance(value, tuple)
+                and not all(h >= MIN_HALF_EXTENT for h in value)
+            ):
+                checker.error(
+                    CODE_VALUE,
+                    f"{table}.half_extents must all be at least {MIN_HALF_EXTENT:g} m",
+                    table,
+                    0,
+                    key,
+                    "half extents [0.1, 10, 0.2] make a box 0.2 x 20 x 0.4 m",
+                )
         if table in ("gaps", "steps") and all(
             isinstance(params.get(k), float) for k in ("x_min", "x_max")
         ):
             if params["x_min"] >= params["x_max"]:
-                checker.error(CODE_VALUE, "x_min must be below x_max", table, 0, "x_max", "")
+                checker.error(
+                    CODE_VALUE,
+                    f"{table}.x_min must be below {table}.x_max",
+                    table,
+                    0,
+                    "x_max",
+                    "the platforms fill [x_min, x_max]",
+                )
+
+
+def _check_counts(checker: _Checker, sections: dict[str, Any]) -> None:
+    """The number of boxes, known before any is generated."""
+    written = len(sections.get("box", []))
+    total = written
+    for table in GENERATORS:
+        count = sections.get(table, {}).get("count")
+        if not isinstance(count, int) or count < 0:
+            continue
+        made = count + 1 if table in ("gaps", "steps") else count
+        if made > MAX_BOXES:
+            checker.error(
+                CODE_VALUE,
+                f"{table}.count is {count}, more than the limit of {MAX_BOXES} boxes a "
+                f"terrain may have",
+                table,
+                0,
+                "count",
+                "the shipped terrains have at most 42 boxes; a robot walks about 10 m in "
+                "an episode",
+            )
+            return
+        total += made
+    if total > MAX_BOXES:
+        checker.error(
+            CODE_VALUE,
+            f"the terrain would have {total} boxes ({written} written, the rest generated), "
+            f"more than the limit of {MAX_BOXES}",
+            "",
+            0,
+            None,
+            "use fewer [[box]] entries or smaller generator counts",
+        )
+
+
+def _check_boxes(checker: _Checker, boxes: list[Box], sections: dict[str, Any]) -> None:
+    """What only the generated boxes show: degenerate ones, and no ground under the start."""
+    stems = {"ridge": "ridges", "gap_platform": "gaps", "step": "steps", "wall": "slalom"}
+    written = {b.get("name") for b in sections.get("box", [])}
+    for box in boxes:
+        if box.name in written:
+            continue  # written boxes were checked where they are written
+        if min(box.half_extents) < MIN_HALF_EXTENT or max(map(abs, box.center)) > 2 * (
+            MAX_COORDINATE
+        ):
+            table = next(t for stem, t in stems.items() if box.name.startswith(stem))
+            checker.error(
+                CODE_VALUE,
+                f"[{table}] generates box {box.name!r} with half extents "
+                f"{', '.join(f'{h:.3g}' for h in box.half_extents)} m at "
+                f"{', '.join(f'{c:.3g}' for c in box.center)}: a box needs half extents of "
+                f"at least {MIN_HALF_EXTENT:g} m",
+                table,
+                0,
+                None,
+                "widen [x_min, x_max] or make the gaps narrower / the spacing larger, so "
+                "that every platform has a positive length",
+            )
+            return
+    if not boxes:
+        checker.error(
+            CODE_VALUE,
+            "the terrain has no boxes, so a robot would fall forever",
+            "",
+            0,
+            None,
+            'add a floor: [[box]] name = "floor", center = [0, 0, -1], half_extents = [40, 10, 1]',
+        )
+        return
+    if not any(
+        abs(b.center[0]) <= b.half_extents[0]
+        and abs(b.center[1]) <= b.half_extents[1]
+        and b.center[2] - b.half_extents[2] < 0.0
+        for b in boxes
+    ):
+        checker.error(
+            CODE_VALUE,
+            "no box lies under the robot's start (x = 0, y = 0, below z = 0), so it would fall "
+            "forever",
+            "",
+            0,
+            None,
+            "add a floor whose top is at z = 0 under x = 0, e.g. center = [0, 0, -1], "
+            "half_extents = [40, 10, 1]",
+        )
