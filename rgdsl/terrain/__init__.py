@@ -10,7 +10,7 @@ from pathlib import Path
 
 from rgdsl.diag import ConfigError, TerrainError
 from rgdsl.terrain.build import add_terrain
-from rgdsl.terrain.format import Box, Terrain, parse_terrain
+from rgdsl.terrain.format import MAX_TERRAIN_BYTES, Box, Terrain, parse_terrain
 
 __all__ = ["Box", "Terrain", "add_terrain", "list_terrains", "load_terrain", "parse_terrain"]
 
@@ -24,6 +24,11 @@ def load_terrain(name_or_path: str | Path) -> Terrain:
     except ConfigError as err:
         raise TerrainError(str(err)) from err
     try:
+        if path.stat().st_size > MAX_TERRAIN_BYTES:
+            raise TerrainError(
+                f"{path}: the terrain file is larger than the limit of "
+                f"{MAX_TERRAIN_BYTES // 1024} KiB; a terrain is a few boxes and generators"
+            )
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise TerrainError(f"{path}: cannot read the terrain file: {err}") from err
