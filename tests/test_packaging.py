@@ -42,3 +42,11 @@ def test_every_library_package_is_in_the_wheel(wheel_names: set[str]) -> None:
     packages = {str(p.parent.relative_to(REPO)) for p in (REPO / "rgdsl").rglob("__init__.py")}
     missing = {p for p in packages if f"{p}/__init__.py" not in wheel_names}
     assert not missing, f"add these to [tool.setuptools] packages: {sorted(missing)}"
+
+
+def test_every_explain_page_is_in_the_wheel(wheel_names: set[str]) -> None:
+    pages = {
+        f"rgdsl/lang/explanations/{p.name}"
+        for p in (REPO / "rgdsl" / "lang" / "explanations").glob("*.md")
+    }
+    assert pages and pages <= wheel_names
