@@ -109,6 +109,13 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
     help="Override an MPPI config field, e.g. --set horizon=32 (repeatable).",
 )
 @click.option(
+    "--actuator",
+    type=click.Choice(["bullet", "servo"]),
+    default="bullet",
+    show_default=True,
+    help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
+)
+@click.option(
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
@@ -130,6 +137,7 @@ def eval_cmd(
     threads: int | None,
     profile: str,
     sets: tuple[str, ...],
+    actuator: str,
     output: Path | None,
     video: Path | None,
 ) -> None:
@@ -173,6 +181,7 @@ def eval_cmd(
             nthread=threads,
             progress=progress,
             label=label,
+            actuator=actuator,
         )
     if result.valid:
         click.echo(f"reward      {result.reward:.4f}  (valid)")
@@ -200,7 +209,7 @@ def _write_video(graph: Any, terrain: str, result: Any, path: Path) -> None:
 
     if not len(result.controls):
         raise ConfigError(f"no video: the design was not simulated ({result.reason}).")
-    model = build_model(graph, terrain)
+    model = build_model(graph, terrain, actuator=result.actuator)
     config = RenderConfig()
     seconds = len(result.controls) * result.control_interval * result.timestep
     frames = render_rollout(

@@ -38,6 +38,8 @@ class SimEvaluator:
     profile: str
     overrides: dict[str, str] = field(default_factory=dict)
     nthread: int | None = None
+    #: actuator model (``rgdsl.mjcf.ActuatorConfig.model``); part of the store's identity
+    actuator: str = "bullet"
 
     def __call__(self, state: Any, seed: int) -> Any:
         from rgdsl.exec import evaluate
@@ -50,6 +52,7 @@ class SimEvaluator:
             overrides=self.overrides,
             seed=seed,
             nthread=self.nthread,
+            actuator=self.actuator,
         )
         if not result.valid or result.reward is None:
             return Outcome(None, result.reason or "invalid")
@@ -58,6 +61,7 @@ class SimEvaluator:
     def identity(self) -> dict[str, Any]:
         """What must match for stored results to be reused (threads do not change results)."""
         from rgdsl.exec.evaluate import resolve_config
+        from rgdsl.mjcf.actuators import ActuatorConfig
         from rgdsl.terrain import load_terrain
 
         terrain = load_terrain(self.terrain)
@@ -70,6 +74,7 @@ class SimEvaluator:
             "overrides": self.overrides,
             "terrain_hash": _terrain_hash(self.terrain),
             "mppi": config,
+            "actuator": ActuatorConfig.of(self.actuator).to_dict(),
         }
 
 
@@ -167,6 +172,13 @@ def _version() -> str:
     help="Override an MPPI field (as rgc eval).",
 )
 @click.option(
+    "--actuator",
+    type=click.Choice(["bullet", "servo"]),
+    default="bullet",
+    show_default=True,
+    help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
+)
+@click.option(
     "--option",
     "options",
     multiple=True,
@@ -210,6 +222,7 @@ def search(
     jobs: int,
     profile: str,
     sets: tuple[str, ...],
+    actuator: str,
     options: tuple[str, ...],
     depth: int,
     store_path: Path | None,
@@ -236,7 +249,9 @@ def search(
     space = GrammarSpace(g, max_depth=depth)
     overrides = _parse_sets(sets)
     cores = os.cpu_count() or 1
-    evaluator = SimEvaluator(terrain, profile, overrides, nthread=max(1, cores // jobs))
+    evaluator = SimEvaluator(
+        terrain, profile, overrides, nthread=max(1, cores // jobs), actuator=actuator
+    )
     backend = cls(space, config, seed=seed)
     meta = SearchMeta(
         grammar_name=g.name,

@@ -76,6 +76,9 @@ class EvalResult:
         A label for the design (e.g. the file it came from).
     diverged_samples : int
         MPPI rollouts that diverged and were given weight 0.
+    actuator : dict
+        The actuator model the robot was built with (``ActuatorConfig.to_dict()``); results
+        of different actuator models are different measurements.
     """
 
     reward: float | None
@@ -94,6 +97,7 @@ class EvalResult:
     timings: dict[str, float] = field(default_factory=dict)
     design: str | None = None
     diverged_samples: int = 0
+    actuator: dict[str, Any] = field(default_factory=dict)
 
     @property
     def steps_per_second(self) -> float:
@@ -181,6 +185,7 @@ _RESULT_TYPES: dict[str, tuple[tuple[type, ...], str]] = {
     "timings": ((dict,), "an object"),
     "design": ((str, type(None)), "text or null"),
     "diverged_samples": ((int,), "an integer"),
+    "actuator": ((dict,), "an object"),
 }
 
 
@@ -278,13 +283,20 @@ def _horizon_hint(terrain: Any) -> int | None:
     return None
 
 
-def build_model(design: nx.MultiDiGraph | Robot, terrain: Any = "flat") -> mujoco.MjModel:
-    """The compiled model ``evaluate`` simulates (no self-collision check): for replays."""
+def build_model(
+    design: nx.MultiDiGraph | Robot, terrain: Any = "flat", *, actuator: Any = None
+) -> mujoco.MjModel:
+    """The compiled model ``evaluate`` simulates (no self-collision check): for replays.
+
+    ``actuator``: an ``ActuatorConfig``, a model name or a result's ``actuator`` dict.
+    """
+    from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import compile_model
 
     silence_mujoco_warnings()
     terrain_obj, _ = _terrain_of(terrain)
-    return compile_model(_robot_of(design), terrain_obj, validate=False)
+    config = ActuatorConfig.of(actuator or None)
+    return compile_model(_robot_of(design), terrain_obj, config=config, validate=False)
 
 
 def resolve_config(
@@ -318,6 +330,7 @@ def evaluate(
     progress: ProgressFn | None = None,
     controller: str = "mppi",
     label: str | None = None,
+    actuator: Any = None,
 ) -> EvalResult:
     """Evaluate one complete design with the original's MPC procedure.
 
@@ -342,6 +355,9 @@ def evaluate(
         A name in the ``rgdsl.controllers`` entry-point group.
     label : str, optional
         Recorded as ``EvalResult.design``.
+    actuator : ActuatorConfig, str or dict, optional
+        The actuator model (default: the original's motor law, ``ActuatorConfig()``);
+        recorded as ``EvalResult.actuator``.
 
     Returns
     -------
@@ -357,6 +373,7 @@ def evaluate(
         controller, bad override, a terrain MuJoCo refuses).
     """
     from rgdsl.control.rollout import initial_state
+    from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import check_design, compile_model
 
     silence_mujoco_warnings()
@@ -367,6 +384,7 @@ def evaluate(
         profile, overrides or {}, terrain=terrain_obj, seed=seed, nthread=nthread
     )
     config = dataclasses.replace(config, nthread=config.resolved_nthread())
+    actuators = ActuatorConfig.of(actuator)
     common = {
         "terrain": terrain_name,
         "profile": profile,
@@ -376,18 +394,20 @@ def evaluate(
         "control_interval": config.interval,
         "timestep": config.dt,
         "design": label,
+        "actuator": actuators.to_dict(),
     }
     design = _complete_design(design)
     try:  # the robot alone: whatever fails here is this design's own doing
         robot = _robot_of(design)
-        invalid = check_design(robot)
+        invalid = check_design(robot, config=actuators)
         reason = invalid.reason if invalid is not None else ""
     except (DeriveError, MjcfCompileError) as err:
         reason = _refusal(err)
     if reason:
         wall = time.perf_counter() - start
         return EvalResult(reward=None, valid=False, reason=reason, wall_time=wall, **common)
-    model = compile_model(robot, terrain_obj, validate=False)  # fails for the terrain's sake
+    # whatever fails here fails for the terrain's sake
+    model = compile_model(robot, terrain_obj, config=actuators, validate=False)
     build = time.perf_counter() - start
     outcome: ControlResult = ctrl.optimise(
         model, initial_state(model), config=config, seed=int(seed), progress=progress

@@ -1,50 +1,81 @@
 """Actuators: MuJoCo servos that behave like the original's Bullet joint motors (§2.4).
 
-The original drives every hinge with Bullet's multibody motor, a *velocity-level constraint*:
-each step it asks for the joint velocity ``v* = kp_b·(q_target − q)/dt + v − kd_b·v`` and
-applies whatever torque reaches it, clipped to ±torque (1 N·m). With kp_b = 0.01, kd_b = 0.5
-and dt = 1/240 the steady state is a velocity servo ``v = kp_b/(kd_b·dt) · e = 4.8 e`` that
-holds against loads up to the torque limit: stiff and torque-saturated, not a soft PD.
+The original drives every hinge with Bullet's multibody motor, a *velocity-level constraint*
+(:mod:`rgdsl.mjcf.motor_reference` spells it out): each step it asks for the joint velocity
+``v* = kp_b·(q_target − q)/dt + v + kd_b·(v_target − v)`` and applies the impulse that reaches
+it, ``m·(v* − v)`` for the DOF's effective inertia m, clipped to ±torque·dt. The response is
+therefore the same for every link, ``v' = 2.4·e + 0.5·v`` with the original's kp_b = 0.01,
+kd_b = 0.5, dt = 1/240, and the torque it costs scales with the link's inertia.
 
-MuJoCo's position actuator ``τ = kp·(u − q) − kv·q̇`` (clamped to ``forcerange``) reproduces
-it when ``kv`` is large and ``kp/kv`` equals the original's ratio: then ``q̇ → (kp/kv)·e``
-whenever the torque is below the limit. We therefore choose ``kv`` (the velocity stiffness,
-default 2 N·m·s/rad: a velocity error of 0.5 rad/s already saturates the 1 N·m motor) and set
+Two models, picked by :attr:`ActuatorConfig.model`:
 
-    kp = kv · kp_b / (kd_b · dt)        (= 9.6 N·m/rad with the defaults)
+``"bullet"`` (default) — the discrete law itself, per DOF. MuJoCo's ``implicitfast``
+    integrator takes the actuator's damping implicitly, ``v' = v + dt·(kp·e − kv·v + f) /
+    (m + dt·kv)``. Matching that to Bullet's ``v' = (1 − kd_b)·v + (kp_b/dt)·e +
+    (1 − kd_b)·dt·f/m`` term by term gives, for each DOF's effective inertia m,
 
-from each joint's own Bullet gains. The implicit-in-velocity integrator (``implicitfast``)
-keeps the large ``kv`` stable on the lightest links. Velocity-mode joints (wheels) get a
-velocity servo ``τ = kv·(5u − q̇)``: the original scales wheel commands by 5.
+        kv = kd_b/(1 − kd_b) · m/dt,      kp = kp_b/(1 − kd_b) · m/dt²
+
+    (= m/dt and 4.8·m/dt with the defaults), which reproduces the unclipped law exactly,
+    external forces included. m is ``1/(M⁻¹)_ii`` of the joint-space inertia at the start
+    pose (MuJoCo's ``dof_invweight0``: the rest of the robot free, as Bullet's solver row
+    sees it). The force limit is ±torque on MuJoCo's *nominal* force, which is (1 − kd_b)⁻¹
+    = 2× the force the step actually applies while unclipped: it clips from half the torque
+    on and then applies the full torque, the one place the two differ (measured in
+    ``docs/fidelity.md``). Velocity joints (wheels): target velocity ``s·u``, target position
+    ``q + s·u·dt`` (s = 5) give ``τ = g·u − kv·q̇`` with ``g = (kp_b + kd_b)·s·m/((1 − kd_b)·dt)``,
+    the same kv, so the wheel settles at ``(kp_b/kd_b + 1)·s·u = 5.1·u`` rad/s as in the
+    original.
+
+``"servo"`` — the previous fixed-gain servo: ``τ = kp·(u − q) − kv·q̇`` with one kv for
+    every joint (default 2 N·m·s/rad) and ``kp = kv·kp_b/(kd_b·dt)`` (9.6 N·m/rad), the
+    stiff-limit reading of the law (``q̇ → 4.8·e``). On light links its nominal force reaches
+    the limit long before the original's motor would, and the clipped step then applies the
+    full torque to a tiny inertia; the evaluations measured in ``docs/fidelity.md`` walk
+    slower with it. Velocity joints: ``τ = kv·(s·u − q̇)``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Any, Literal
 
 from rgdsl.robot.model import Link
 
-__all__ = ["ActuatorConfig", "servo_gains"]
+__all__ = [
+    "ACTUATOR_MODELS",
+    "ActuatorConfig",
+    "bullet_gains",
+    "servo_gains",
+]
+
+ActuatorModel = Literal["bullet", "servo"]
+#: the actuator models :class:`ActuatorConfig` accepts, default first
+ACTUATOR_MODELS: tuple[str, ...] = ("bullet", "servo")
 
 
 @dataclass(frozen=True)
 class ActuatorConfig:
-    """How hinges are actuated.
+    """How hinges are actuated (see the module docstring for the two models).
 
     Parameters
     ----------
+    model:
+        ``"bullet"`` (the original's discrete motor law, per-DOF gains from the effective
+        inertia) or ``"servo"`` (one fixed-gain servo for every joint).
     kv:
-        Velocity stiffness in N·m·s/rad (MuJoCo ``kv``), for position and velocity joints.
+        ``"servo"`` only: velocity stiffness in N·m·s/rad.
     kp:
-        Position gain in N·m/rad for every position joint; ``None`` derives it per joint
-        from the link's Bullet gains as ``kv · joint_kp / (joint_kd · timestep)``.
+        ``"servo"`` only: position gain in N·m/rad for every position joint; ``None`` derives
+        it per joint from the link's Bullet gains as ``kv · joint_kp / (joint_kd · timestep)``.
     velocity_scale:
-        Velocity-joint command scale: the target velocity is ``velocity_scale · u`` (5 in the
-        original).
+        Velocity-joint command scale s (5 in the original).
     torque:
         Force limit in N·m for every motor; ``None`` uses each link's ``joint_torque``.
     """
 
+    model: ActuatorModel = "bullet"
     kv: float = 2.0
     kp: float | None = None
     velocity_scale: float = 5.0
@@ -53,6 +84,11 @@ class ActuatorConfig:
     def __post_init__(self) -> None:
         from rgdsl.diag import ConfigError
 
+        if self.model not in ACTUATOR_MODELS:
+            raise ConfigError(
+                f"ActuatorConfig.model must be one of {', '.join(ACTUATOR_MODELS)}, "
+                f"got {self.model!r}"
+            )
         if not self.kv > 0.0:
             raise ConfigError(f"ActuatorConfig.kv must be positive, got {self.kv!r}")
         if self.kp is not None and not self.kp > 0.0:
@@ -62,12 +98,65 @@ class ActuatorConfig:
                 f"ActuatorConfig.torque must be positive or None, got {self.torque!r}"
             )
 
+    def to_dict(self) -> dict[str, Any]:
+        """Every field, JSON-ready: what results and store identities record."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def of(cls, value: object = None) -> ActuatorConfig:
+        """A config from itself, a model name (``"bullet"``, ``"servo"``: that model's
+        defaults), a mapping of fields (as results record it) or ``None`` (the default)."""
+        from rgdsl.diag import ConfigError
+
+        if value is None:
+            return cls()
+        if isinstance(value, cls):
+            return value
+        if isinstance(value, str):
+            return cls(model=value)  # type: ignore[arg-type]
+        if isinstance(value, dict):
+            known = {f.name for f in dataclasses.fields(cls)}
+            unknown = sorted(set(value) - known)
+            if unknown:
+                raise ConfigError(
+                    f"unknown actuator field(s) {', '.join(unknown)}; the fields are "
+                    f"{', '.join(sorted(known))}."
+                )
+            return cls(**value)
+        raise ConfigError(f"cannot make an actuator configuration from {value!r}.")
+
 
 def servo_gains(link: Link, config: ActuatorConfig, timestep: float) -> tuple[float, float]:
-    """(kp, kv) of the position servo for ``link``'s hinge."""
+    """(kp, kv) of the fixed-gain position servo for ``link``'s hinge."""
     if config.kp is not None:
         return config.kp, config.kv
     if link.joint_kd <= 0.0:
         # No velocity term in the original: fall back to the default ratio (4.8 s⁻¹ at 1/240).
         return config.kv * 0.01 / (0.5 * timestep), config.kv
     return config.kv * link.joint_kp / (link.joint_kd * timestep), config.kv
+
+
+def bullet_gains(
+    link: Link, inertia: float, config: ActuatorConfig, timestep: float
+) -> tuple[float, float]:
+    """(gain, kv) reproducing the original's motor on a DOF of effective ``inertia`` (kg·m²).
+
+    Position joints: gain is kp of ``τ = kp·(u − q) − kv·q̇``; velocity joints: gain is g of
+    ``τ = g·u − kv·q̇``. Raises :class:`MjcfCompileError` for a motor gain the law cannot
+    represent (kd ≥ 1 asks for the whole velocity each step, an infinite damper).
+    """
+    from rgdsl.diag import MjcfCompileError
+
+    kp_b, kd_b = link.joint_kp, link.joint_kd
+    if not 0.0 <= kd_b < 1.0 or kp_b < 0.0:
+        raise MjcfCompileError(
+            f"link {link.index} (design node {link.node}, symbol {link.symbol!r}): motor gains "
+            f"kp={kp_b}, kd={kd_b} cannot be reproduced by the 'bullet' actuator model, which "
+            f"needs 0 <= kd < 1 and kp >= 0; change the joint's kd or use "
+            f"ActuatorConfig(model='servo')."
+        )
+    keep = 1.0 - kd_b
+    kv = kd_b / keep * inertia / timestep
+    if link.joint_control == "velocity":
+        return (kp_b + kd_b) * config.velocity_scale * inertia / (keep * timestep), kv
+    return kp_b / keep * inertia / timestep**2, kv

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Literal
 
 from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
-from rgdsl.mjcf.actuators import ActuatorConfig, servo_gains
+from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, servo_gains
 from rgdsl.mjcf.constants import CONDIM, GRAVITY, ROLLING_FRICTION, TIMESTEP, TORSIONAL_FRICTION
 from rgdsl.mjcf.frames import ROOT_QUAT, Quat, Vec3, quat_conj, quat_rotate, transform_compose
 from rgdsl.mjcf.inertia import composite_inertia
@@ -88,6 +88,8 @@ def emit(
     spec = _robot_spec(robot, config)
     position, model, data = start_position(spec, placement)
     spec.body(names.body_name(0)).pos = position
+    if config.model == "bullet":
+        _set_bullet_gains(spec, robot, model, config)
     if terrain is not None:
         _add_terrain(spec, robot, terrain)
     return spec, model, data
@@ -273,6 +275,28 @@ def _add_actuator(spec: mujoco.MjSpec, link: Link, config: ActuatorConfig) -> No
     actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
     actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
     actuator.forcerange = (-torque, torque)
+
+
+def _set_bullet_gains(
+    spec: mujoco.MjSpec, robot: Robot, model: mujoco.MjModel, config: ActuatorConfig
+) -> None:
+    """Per-DOF gains of the ``"bullet"`` actuator model from the placement model's inertia.
+
+    ``dof_invweight0`` is diag(M⁻¹) at the start pose (compiled with the root free, which is
+    how Bullet's solver sees a motor row); actuator i drives ``robot.dof_links[i]``.
+    """
+    import mujoco
+
+    for link in robot.dof_links:
+        joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.hinge_name(link.index))
+        inertia = 1.0 / float(model.dof_invweight0[model.jnt_dofadr[joint]])
+        gain, kv = bullet_gains(link, inertia, config, TIMESTEP)
+        actuator = spec.actuator(names.actuator_name(link.index))
+        actuator.gainprm[0] = gain
+        if link.joint_control == "velocity":
+            actuator.biasprm[:3] = (0.0, 0.0, -kv)
+        else:
+            actuator.biasprm[:3] = (0.0, -gain, -kv)
 
 
 def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:

@@ -28,6 +28,6 @@ def test_a_quadruped_stands_for_two_seconds_with_zero_targets(quadruped) -> None
 def test_motors_saturate_at_the_torque_limit(quadruped) -> None:
     model = compile_model(quadruped, load_terrain("flat"))
     data = mujoco.MjData(model)
-    data.ctrl[:] = 2.0  # far from the start pose
+    data.ctrl[:] = 10.0  # far enough from the start pose for the lightest link's motor
     mujoco.mj_step(model, data)
     assert np.abs(data.actuator_force) == pytest.approx(np.full(model.nu, 1.0))

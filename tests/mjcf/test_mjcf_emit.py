@@ -153,7 +153,7 @@ def test_mirrored_leg_is_the_mirror_image_of_its_twin(quadruped) -> None:
 
 
 def test_position_servos_get_the_bullet_ratio_and_the_torque_limit(quadruped) -> None:
-    model = compile_model(quadruped)
+    model = compile_model(quadruped, config=ActuatorConfig(model="servo"))
     kv = ActuatorConfig().kv
     expected_kp = kv * 0.01 / (0.5 * model.opt.timestep)
     assert model.actuator_gainprm[:, 0] == pytest.approx(expected_kp, rel=1e-5)
@@ -163,22 +163,56 @@ def test_position_servos_get_the_bullet_ratio_and_the_torque_limit(quadruped) ->
     assert not model.actuator_ctrllimited.any()
 
 
-def test_actuator_gains_are_configurable(quadruped) -> None:
-    model = compile_model(quadruped, config=ActuatorConfig(kp=3.0, kv=0.5, torque=2.0))
+def test_servo_gains_are_configurable(quadruped) -> None:
+    config = ActuatorConfig(model="servo", kp=3.0, kv=0.5, torque=2.0)
+    model = compile_model(quadruped, config=config)
     assert model.actuator_gainprm[:, 0] == pytest.approx(3.0)
     assert model.actuator_biasprm[:, 2] == pytest.approx(-0.5)
     assert model.actuator_forcerange[:, 1] == pytest.approx(2.0)
 
 
-def test_velocity_joints_get_a_velocity_servo_scaled_by_five() -> None:
+def test_bullet_motors_scale_with_each_dofs_effective_inertia(quadruped) -> None:
+    model = compile_model(quadruped)  # the default model is the original's motor law
+    dt = model.opt.timestep
+    inertia = 1.0 / model.dof_invweight0[model.jnt_dofadr[model.actuator_trnid[:, 0]]]
+    assert len(set(np.round(inertia, 9))) > 1  # the links really differ
+    assert model.actuator_biasprm[:, 2] == pytest.approx(-inertia / dt, rel=1e-9)
+    assert model.actuator_gainprm[:, 0] == pytest.approx(4.8 * inertia / dt, rel=1e-9)
+    assert model.actuator_biasprm[:, 1] == pytest.approx(-4.8 * inertia / dt, rel=1e-9)
+    assert model.actuator_forcerange == pytest.approx(np.tile((-1.0, 1.0), (model.nu, 1)))
+
+
+def test_a_motor_gain_the_law_cannot_represent_is_a_clear_error() -> None:
+    from dataclasses import replace
+
+    from rgdsl.diag import MjcfCompileError
+
+    body = robots.link(0, -1, kind="body", density=3.0)
+    leg = replace(robots.link(1, 0, kind="upper"), joint_kd=1.0)
+    with pytest.raises(MjcfCompileError, match=r"kd=1\.0.*model='servo'"):
+        compile_model(robots.Robot((body, leg)))
+
+
+def wheel_robot() -> robots.Robot:
     wheel = robots.link(
         1, 0, kind="wheel", control="velocity", shape="cylinder", length=0.05, radius=0.1
     )
-    robot = robots.Robot((robots.link(0, -1, kind="body", density=3.0), wheel))
-    model = compile_model(robot)
+    return robots.Robot((robots.link(0, -1, kind="body", density=3.0), wheel))
+
+
+def test_velocity_joints_get_a_velocity_servo_scaled_by_five() -> None:
+    model = compile_model(wheel_robot(), config=ActuatorConfig(model="servo"))
     assert model.actuator_gainprm[0, 0] == pytest.approx(5 * ActuatorConfig().kv)
     assert model.actuator_biasprm[0, :3] == pytest.approx((0.0, 0.0, -ActuatorConfig().kv))
     assert model.geom_type[geom_id(model, 1)] == mujoco.mjtGeom.mjGEOM_CYLINDER
+
+
+def test_bullet_velocity_joints_settle_at_the_originals_wheel_speed() -> None:
+    model = compile_model(wheel_robot())
+    # (kp/kd + 1) * 5: the target position q + 5u·dt adds kp's share to kd's 5u.
+    gain, kv = model.actuator_gainprm[0, 0], -model.actuator_biasprm[0, 2]
+    assert gain / kv == pytest.approx(5.1)
+    assert model.actuator_biasprm[0, 1] == 0.0
 
 
 def contact_friction(terrain_name: str, robot) -> float:
