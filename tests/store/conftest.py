@@ -38,6 +38,12 @@ def real_store(_pristine: Path, tmp_path: Path) -> Path:
 
 
 @pytest.fixture
+def search_args() -> tuple[str, ...]:
+    """The ``rgc search`` arguments that made :func:`real_store` (without ``--store``)."""
+    return SEARCH
+
+
+@pytest.fixture
 def rgc(monkeypatch: pytest.MonkeyPatch) -> Callable[..., Result]:
     """``rgc(*args)``: run the CLI with the stub evaluator; an exception no rgdsl code raised
     on purpose propagates (RGDSL_TRACEBACK) instead of becoming an "internal error"."""

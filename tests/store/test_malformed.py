@@ -13,7 +13,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from conftest import SEARCH
 
 from rgdsl.store import Store
 
@@ -98,7 +97,7 @@ READERS: dict[str, tuple[str, ...]] = {
     "best": ("best", "{store}"),
     "best -o": ("best", "{store}", "-o", "{tmp}/designs"),
     "plot": ("plot", "{store}", "-o", "{tmp}/curve.png"),
-    "search resume": (*SEARCH, "--store", "{store}"),
+    "search resume": ("<search>", "--store", "{store}"),
 }
 
 
@@ -109,11 +108,13 @@ ONLY_READ_BY = {"loss as a blob": {"plot"}}
 @pytest.mark.parametrize("reader", sorted(READERS))
 @pytest.mark.parametrize("damage", sorted(DAMAGES))
 def test_every_reader_gives_one_clear_error(
-    real_store: Path, tmp_path: Path, rgc, damage: str, reader: str
+    real_store: Path, tmp_path: Path, rgc, search_args, damage: str, reader: str
 ) -> None:
     apply, expected = DAMAGES[damage]
     apply(real_store)
     args = [a.format(store=real_store, tmp=tmp_path) for a in READERS[reader]]
+    if args[0] == "<search>":
+        args[:1] = search_args
     result = rgc(*args)
     if reader not in ONLY_READ_BY.get(damage, READERS):
         assert result.exit_code == 0, result.output
@@ -125,34 +126,38 @@ def test_every_reader_gives_one_clear_error(
         assert text in message, message
 
 
-def test_a_garbage_checkpoint_stops_only_the_resume(real_store: Path, rgc) -> None:
+def test_a_garbage_checkpoint_stops_only_the_resume(real_store: Path, rgc, search_args) -> None:
     _sql("UPDATE checkpoints SET state = x'deadbeef'")(real_store)
     assert rgc("results", real_store).exit_code == 0
     assert rgc("best", real_store).exit_code == 0
-    result = rgc(*SEARCH, "--store", real_store)
+    result = rgc(*search_args, "--store", real_store)
     assert result.exit_code == 1
     message = result.stderr.strip().splitlines()[-1]
     assert message.startswith(f"error: {real_store}: its checkpoint")
     assert "not checkpoint JSON" in message and "DELETE FROM checkpoints" in message
 
 
-def test_a_checkpoint_row_of_the_wrong_types_is_a_clear_error(real_store: Path, rgc) -> None:
+def test_a_checkpoint_row_of_the_wrong_types_is_a_clear_error(
+    real_store: Path, rgc, search_args
+) -> None:
     _sql("UPDATE checkpoints SET iterations_done = 'many'")(real_store)
-    result = rgc(*SEARCH, "--store", real_store)
+    result = rgc(*search_args, "--store", real_store)
     assert result.exit_code == 1
     assert f"error: {real_store}: its checkpoint row" in result.stderr
     assert "'iterations_done' holds the text" in result.stderr
 
 
 def test_deleting_the_checkpoints_as_the_error_says_resumes_the_search(
-    real_store: Path, rgc
+    real_store: Path, rgc, search_args
 ) -> None:
     _sql("UPDATE checkpoints SET state = x'80049500'")(real_store)  # an old-format pickle
-    assert "is a pickle" in rgc(*SEARCH, "--store", real_store).output
+    assert "is a pickle" in rgc(*search_args, "--store", real_store).output
     _sql("DELETE FROM checkpoints")(real_store)
     with Store.open(real_store) as store:
         before = [(r.eval_index, r.design_hash, r.reward) for r in store.iter_evaluations()]
-    result = rgc(*SEARCH[:-4], "-n", "6", *SEARCH[-2:], "--store", real_store)
+    longer = [*search_args]
+    longer[longer.index("-n") + 1] = "6"
+    result = rgc(*longer, "--store", real_store)
     assert result.exit_code == 0, result.output
     assert "6 iterations" in result.output
     with Store.open(real_store) as store:
