@@ -26,6 +26,9 @@ __all__ = ["DesignCounts", "hover_text"]
 
 #: A count slower than this (seconds) is not attempted per rule on a hover.
 COUNT_BUDGET_S = 0.25
+#: Grammars with more rules are not counted on a hover at all: one count of a 376-rule grammar
+#: takes ~0.9 s (benchmarks/bench_lsp.py's grammar), against ~20 ms for the shipped ones.
+COUNT_MAX_RULES = 100
 
 
 @dataclass
@@ -53,6 +56,11 @@ class DesignCounts:
 
     def needing(self, grammar: Grammar, rule: str) -> tuple[int | None, str]:
         """Designs within ``max_steps`` that no derivation without ``rule`` reaches."""
+        if len(grammar.rules) > COUNT_MAX_RULES:
+            return None, (
+                f"not counted: the grammar has {len(grammar.rules)} rules, and hovers count "
+                f"grammars of up to {COUNT_MAX_RULES} (`rgc count` gives the total)"
+            )
         total, why, seconds = self.total(grammar)
         if total is None:
             return None, f"not counted: {why}"

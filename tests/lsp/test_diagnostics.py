@@ -91,3 +91,30 @@ async def test_the_standard_grammar_gets_exactly_rgc_checks_diagnostics(
     ]
     assert got == [(d.code, d.span.line, d.span.column) for d in expected if d.span]
     assert got and got[0][0] == "RG325"
+
+
+async def test_the_last_of_several_quick_edits_is_what_gets_reported(
+    client: LanguageClient,
+) -> None:
+    uri = await open_doc(client, GOOD)
+    for version, text in ((2, TYPO), (3, GOOD.replace("node s\n", "node s\nnode unused\n"))):
+        client.text_document_did_change(
+            types.DidChangeTextDocumentParams(
+                text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=version),
+                content_changes=[types.TextDocumentContentChangeWholeDocument(text=text)],
+            )
+        )
+    while True:
+        params = await client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+        if params.uri == uri and params.version == 3:
+            break
+        assert params.uri != uri or params.version == 2  # never an older version after 3
+    assert [d.code for d in params.diagnostics] == ["RG325"]
+
+
+async def test_closing_a_document_clears_its_diagnostics(client: LanguageClient) -> None:
+    uri = await open_doc(client, TYPO)
+    client.text_document_did_close(
+        types.DidCloseTextDocumentParams(text_document=types.TextDocumentIdentifier(uri=uri))
+    )
+    assert await wait_diagnostics(client, uri) == []

@@ -97,3 +97,12 @@ async def test_a_local_node_says_whether_the_rule_keeps_it(client: LanguageClien
 async def test_hover_over_an_attribute_names_its_type_and_units(client: LanguageClient) -> None:
     text = await hover(client, STANDARD, "density: 3 kg/m")
     assert text.startswith("**attribute** `density`: a mass per length (kg/m, g/m)")
+
+
+async def test_a_rule_of_a_large_grammar_says_why_it_is_not_counted(
+    client: LanguageClient,
+) -> None:
+    rules = "".join(f"rule r{i}: s => link\n" for i in range(101))
+    source = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\n" + rules
+    text = await hover(client, source, "rule r7", delta=5)
+    assert "not counted: the grammar has 101 rules" in text
