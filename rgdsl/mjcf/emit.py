@@ -12,7 +12,9 @@ The mapping from the original's Bullet robot (original-semantics §2.3, §3, §9
   then y-up → z-up), front (max x of the loose AABB) at x = 0, lowest point at z = 0.
 - **Mass.** length × density per link, Bullet's box-approximated capsule inertia, summed per
   body about its centre of mass (``explicitinertial``).
-- **Contacts.** condim 3, no restitution. Robot–terrain friction is the original's *product*
+- **Contacts.** condim 3, elliptic cones with noslip sweeps (hard Coulomb friction, as
+  Bullet's; :mod:`rgdsl.mjcf.constants`), no restitution. Robot–terrain friction is the
+  original's *product*
   ``terrain.friction × link.friction``: terrain geoms get that value and contact priority 1,
   so MuJoCo uses it instead of its default max. Self-collision follows MuJoCo's parent filter,
   which with merged rigid groups reproduces the original's filter (§3, one documented
@@ -29,7 +31,15 @@ from typing import TYPE_CHECKING, Literal
 from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
 from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, servo_gains
-from rgdsl.mjcf.constants import CONDIM, GRAVITY, ROLLING_FRICTION, TIMESTEP, TORSIONAL_FRICTION
+from rgdsl.mjcf.constants import (
+    CONDIM,
+    CONE,
+    GRAVITY,
+    NOSLIP_ITERATIONS,
+    ROLLING_FRICTION,
+    TIMESTEP,
+    TORSIONAL_FRICTION,
+)
 from rgdsl.mjcf.frames import ROOT_QUAT, Quat, Vec3, quat_conj, quat_rotate, transform_compose
 from rgdsl.mjcf.inertia import composite_inertia
 from rgdsl.robot.model import Link, Robot
@@ -177,6 +187,8 @@ def _new_spec() -> mujoco.MjSpec:
     spec.option.timestep = TIMESTEP
     spec.option.gravity = GRAVITY
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{CONE.upper()}")
+    spec.option.noslip_iterations = NOSLIP_ITERATIONS
     spec.visual.headlight.ambient = (0.35, 0.35, 0.35)
     spec.visual.headlight.diffuse = (0.5, 0.5, 0.5)
     spec.worldbody.add_light(
