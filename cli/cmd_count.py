@@ -18,6 +18,8 @@ N only), lists the designs and checks that all methods agree.
 
 from __future__ import annotations
 
+import time
+
 import click
 from rgdsl.cli.options import MAX_STEPS_LIMIT, STEPS
 
@@ -61,9 +63,16 @@ def _fmt(counts: dict[int, int]) -> str:
 @click.option(
     "--max-states",
     type=click.IntRange(min=1),
-    default=500_000,
+    default=100_000,
     show_default=True,
     help="states: give up beyond this many distinct states (each costs ~1-2 ms).",
+)
+@click.option(
+    "--max-memory",
+    type=click.IntRange(min=1),
+    default=2048,
+    show_default=True,
+    help="states: give up before the held partial designs take more MiB than this.",
 )
 def count(
     grammar: str,
@@ -73,6 +82,7 @@ def count(
     enumerate_: bool,
     verify_steps: int,
     max_states: int,
+    max_memory: int,
 ) -> None:
     """Count the distinct complete designs GRAMMAR derives in at most --max-steps steps."""
     from rgdsl.cli.cmd_derive import load_grammar_arg
@@ -108,8 +118,21 @@ def count(
         click.echo(f"generating polynomials over {dp.hole_types} hole types; {checked}")
         if not enumerate_:
             return
+
+    started = time.monotonic()
+
+    def progress(depth: int, states: int) -> None:  # a long count says that it is moving
+        if time.monotonic() - started > 2.0:
+            click.echo(f"step {depth}/{max_steps}: {states} distinct states", err=True)
+
     result = count_designs(
-        g, max_steps, mode=mode, keep_derivations=enumerate_, max_states=max_states
+        g,
+        max_steps,
+        mode=mode,
+        keep_derivations=enumerate_,
+        max_states=max_states,
+        max_memory=max_memory * 2**20,
+        progress=progress,
     )
     if dp is None:
         click.echo(

@@ -38,7 +38,7 @@ grammars outside the DP's class (docs/count.md).
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -53,7 +53,22 @@ from rgdsl.derive.hashing import ExactKeyTable, canonical_hash, design_key, edge
 from rgdsl.derive.match import HostIndex, applicable_matches, first_applicable_match
 from rgdsl.diag import ConfigError
 
-__all__ = ["CountResult", "count_designs", "iter_derivations", "ordered_key"]
+__all__ = [
+    "BYTES_PER_ELEMENT",
+    "DEFAULT_MAX_MEMORY",
+    "DEFAULT_MAX_STATES",
+    "CountResult",
+    "count_designs",
+    "iter_derivations",
+    "ordered_key",
+]
+
+#: Distinct states the search stores by default (each costs about 1-2 ms to expand).
+DEFAULT_MAX_STATES = 100_000
+#: Memory the held frontier may take by default, estimated from its nodes and edges.
+DEFAULT_MAX_MEMORY = 2 * 1024**3
+#: Bytes one node or edge of a held state costs (networkx's dicts; measured about 540).
+BYTES_PER_ELEMENT = 600
 
 Mode = Literal["all", "first"]
 
@@ -93,6 +108,10 @@ class _Seen:
         self.keys: set[str] = set()
         self.other = ExactKeyTable()
 
+    @property
+    def size(self) -> int:
+        return len(self.keys) + len(self.other)
+
     def add(self, G: nx.MultiDiGraph) -> bool:
         """Add ``G``; False if an equal state was there already."""
         if self.mode == "first":
@@ -130,7 +149,9 @@ def count_designs(
     *,
     mode: Mode = "all",
     keep_derivations: bool = False,
-    max_states: int | None = None,
+    max_states: int | None = DEFAULT_MAX_STATES,
+    max_memory: int | None = DEFAULT_MAX_MEMORY,
+    progress: Callable[[int, int], None] | None = None,
 ) -> CountResult:
     """Count the distinct complete designs derivable in at most ``max_steps`` steps.
 
@@ -143,8 +164,15 @@ def count_designs(
     keep_derivations
         Record one shortest derivation per design (more memory).
     max_states
-        Refuse (:class:`ConfigError`) once more distinct states than this were expanded,
-        instead of running for hours.
+        Refuse (:class:`ConfigError`) as soon as more distinct states than this are stored,
+        instead of running for hours (``None``: no limit).
+    max_memory
+        Refuse as soon as the states held for the next step would take more than this many
+        bytes (estimated at :data:`BYTES_PER_ELEMENT` per node and edge), well before the
+        process runs out of memory (``None``: no limit).
+    progress
+        Called as ``progress(depth, states)`` after each step, so a caller can show that a
+        long count is moving.
     """
     if max_steps < 0:
         raise ConfigError(f"max_steps must be >= 0, not {max_steps}")
@@ -166,24 +194,44 @@ def count_designs(
                 result.designs[h] = steps
                 result.by_steps[depth] = result.by_steps.get(depth, 0) + 1
 
+    def too_many(depth: int) -> ConfigError:
+        return ConfigError(
+            f"counting {grammar.name!r} within {max_steps} steps needs more than the limit of "
+            f"{max_states} distinct states (reached at step {depth + 1}; each costs about "
+            f"1-2 ms); lower --max-steps, or raise --max-states (max_states=) to go on"
+        )
+
+    def too_big(depth: int, held: int) -> ConfigError:
+        return ConfigError(
+            f"counting {grammar.name!r} within {max_steps} steps would hold more than "
+            f"{max_memory / 2**20:,.0f} MiB of partial designs (about {held:,} nodes and "
+            f"edges at step {depth + 1}); lower --max-steps, or raise --max-memory "
+            f"(max_memory=) if this machine has the memory"
+        )
+
     record(G0, frontier[0][1], 0)
+    held_limit = None if max_memory is None else max_memory // BYTES_PER_ELEMENT
+    held = len(G0)  # nodes and edges of the frontier and of the next one, both alive
     for depth in range(max_steps):
         remaining = max_steps - depth - 1
         nxt: list[tuple[nx.MultiDiGraph, tuple[Step, ...] | None]] = []
+        held_next = 0
         for G, steps in frontier:
             result.states += 1
-            if max_states is not None and result.states > max_states:
-                raise ConfigError(
-                    f"counting {grammar.name!r} within {max_steps} steps needs more than "
-                    f"{max_states} states; lower --max-steps or raise the state limit"
-                )
             for step, H in _successors(grammar, G, mode):
                 if bound(H) > remaining or not seen.add(H):
                     continue
+                if max_states is not None and seen.size > max_states:
+                    raise too_many(depth)
+                held_next += len(H) + H.number_of_edges()
+                if held_limit is not None and held + held_next > held_limit:
+                    raise too_big(depth, held + held_next)
                 path = None if steps is None else (*steps, step)
                 record(H, path, depth + 1)
                 nxt.append((H, path))
-        frontier = nxt
+        frontier, held = nxt, held_next
+        if progress is not None:
+            progress(depth + 1, seen.size)
     result.states += len(frontier)
     return result
 

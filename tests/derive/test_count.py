@@ -51,7 +51,7 @@ def test_complete_designs_that_rules_still_change_are_counted(toy) -> None:
 
 
 def test_state_limit_is_a_clear_error(standard) -> None:
-    with pytest.raises(ConfigError, match="more than 10 states"):
+    with pytest.raises(ConfigError, match="more than the limit of 10 distinct states"):
         count_designs(standard, 8, max_states=10)
 
 

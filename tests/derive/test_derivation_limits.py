@@ -64,3 +64,27 @@ def test_replaying_past_the_node_cap_names_the_step(
 def test_more_random_steps_than_the_limit_are_refused_up_front(supercritical) -> None:
     with pytest.raises(DeriveError, match=f"the limit is {MAX_DERIVATION_STEPS} steps"):
         random_derivation(supercritical, np.random.default_rng(0), MAX_DERIVATION_STEPS + 1)
+
+
+def test_the_state_search_stops_at_its_memory_budget(supercritical) -> None:
+    from rgdsl.derive.count import BYTES_PER_ELEMENT, count_designs
+    from rgdsl.diag import ConfigError
+
+    with pytest.raises(ConfigError, match=r"raise --max-memory \(max_memory=\)"):
+        count_designs(supercritical, 100, max_memory=2_000 * BYTES_PER_ELEMENT)
+
+
+def test_the_state_search_stops_at_its_state_budget(supercritical) -> None:
+    from rgdsl.derive.count import count_designs
+    from rgdsl.diag import ConfigError
+
+    with pytest.raises(ConfigError, match="more than the limit of 50 distinct states"):
+        count_designs(supercritical, 100, max_states=50)
+
+
+def test_the_state_search_reports_progress_per_step(supercritical) -> None:
+    from rgdsl.derive.count import count_designs
+
+    seen: list[tuple[int, int]] = []
+    count_designs(supercritical, 4, progress=lambda depth, states: seen.append((depth, states)))
+    assert [d for d, _ in seen] == [1, 2, 3, 4] and seen[-1][1] >= seen[0][1]
