@@ -37,7 +37,10 @@ def inputs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
             "rgdsl.cli.cmd_search.SimEvaluator.__call__",
             lambda self, state, seed: Outcome(float(len(state.graph)) / 10.0, ""),
         )
-        out = rgc("search", "standard", "--algo", "random", "-n", "2", "--store", str(store))
+        out = rgc(
+            "search", "standard", "--algo", "random", "-n", "2", "--profile", "tiny",
+            "--store", str(store),
+        )  # fmt: skip
     assert out.exit_code == 0, out.output
     dot = root / "tiny.dot"
     dot.write_text(TINY_DOT)
