@@ -326,6 +326,20 @@ def _ends_unfinished(err: UnexpectedInput) -> bool:
     )
 
 
+@lru_cache(maxsize=4096)
+def _chunk_error(chunk: str) -> UnexpectedInput | None:
+    """The error of parsing one chunk on its own (``None`` if it parses).
+
+    Memoised by text: the language server re-checks a file on every edit, and all its
+    statements but the edited one are unchanged.
+    """
+    try:
+        get_parser().parse(chunk)
+    except UnexpectedInput as err:
+        return err
+    return None
+
+
 def _collect_errors(text: str, path: str) -> list[Diagnostic]:
     """One diagnostic per chunk that fails to parse (see the module docstring)."""
     parser = get_parser()
@@ -342,9 +356,8 @@ def _collect_errors(text: str, path: str) -> list[Diagnostic]:
         at = begin
         chunk = text[begin:end]
         soft = text.startswith(("link", "joint"), begin)
-        try:
-            parser.parse(chunk)
-        except UnexpectedInput as err:
+        err = _chunk_error(chunk)
+        if err is not None:
             if soft and previous_unfinished:
                 # `rule r: a link` cuts before `link`; its own error would only repeat that one.
                 previous_unfinished = _ends_unfinished(err)
