@@ -60,3 +60,13 @@ def test_an_edit_reuses_the_other_statements_and_moves_them() -> None:
     assert len(cache.relative) == parsed + 1  # only the statement holding the new comment
     full, _ = parse_text(edited, path="s.rg")
     assert spans(tree, []) == spans(full, [])
+
+
+@pytest.mark.parametrize("path", CORPUS, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_a_second_check_of_the_same_text_reports_the_same(path: Path) -> None:
+    # the syntax-error recovery memoises each statement's parse; reuse must not change a thing
+    text = path.read_text(encoding="utf-8")
+    first = compile_source(text, path="f.rg")[1]
+    edited = text + "\nrule broken {\n"
+    compile_source(edited, path="f.rg")
+    assert compile_source(text, path="f.rg")[1] == first
