@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import click
-from rgdsl.cli.options import SEED
+from rgdsl.cli.options import SEED, WORKERS
 
 from rgdsl.diag import ConfigError, DesignFileError
 
@@ -90,7 +90,7 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
 @click.option(
     "-j",
     "--threads",
-    type=click.IntRange(min=1),
+    type=WORKERS,
     default=None,
     help="MuJoCo threads (default: every CPU); the result does not depend on it.",
 )

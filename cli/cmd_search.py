@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import click
-from rgdsl.cli.options import SEED, STEPS
+from rgdsl.cli.options import SEED, STEPS, WORKERS
 
 from rgdsl.diag import ConfigError
 
@@ -152,7 +152,7 @@ def _version() -> str:
 @click.option(
     "-j",
     "--jobs",
-    type=click.IntRange(min=1),
+    type=WORKERS,
     default=1,
     show_default=True,
     help="Evaluations run in parallel (worker processes).",

@@ -10,7 +10,7 @@ import click
 
 from rgdsl.lang.lower import MAX_STEPS_LIMIT
 
-__all__ = ["MAX_SEED", "MAX_STEPS_LIMIT", "SEED", "STEPS"]
+__all__ = ["MAX_SEED", "MAX_STEPS_LIMIT", "SEED", "STEPS", "WORKERS"]
 
 #: Seeds are stored with every result and seed each MPPI update (seed + sample): 31 bits keep
 #: them exact everywhere (SQLite, JSON, numpy, the original's C++ ints).
@@ -22,3 +22,7 @@ SEED = click.IntRange(0, MAX_SEED)
 #: A number of derivation steps (or rules per design): 1 to the grammar language's own
 #: ``max_steps`` limit, since no grammar can allow more.
 STEPS = click.IntRange(1, MAX_STEPS_LIMIT)
+
+#: Threads or worker processes: 1 to 1,024. Each is an OS thread or process; far more than
+#: the machine has cores only slows the work down, and thousands exhaust the process table.
+WORKERS = click.IntRange(1, 1024)

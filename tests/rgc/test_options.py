@@ -48,6 +48,8 @@ def _usage_error(result: object, option: str) -> None:
         (["search", "standard", "-n", "0"], "-n"),
         (["search", "standard", "-n", "-4"], "-n"),
         (["search", "standard", "-n", "1", "-j", "0"], "-j"),
+        (["search", "standard", "-n", "1", "-j", "100000"], "-j"),
+        (["eval", "design.json", "-j", "100000"], "-j"),
         (["search", "standard", "-n", "1", "--depth", "100000000"], "--depth"),
         (["search", "standard", "-n", "1", "--seed", "-2"], "--seed"),
     ],
