@@ -3,12 +3,16 @@
 A real server subprocess is driven over stdio by pygls's client, exactly as an editor would:
 the document is opened, then edited, and the time from sending ``didChange`` to receiving
 ``publishDiagnostics`` for the new version is measured. Three edits: one that keeps the file
-valid (a number changes), one that breaks it (a ``}`` is deleted: error recovery and the
-salvage of the intact statements run), and a burst of 10 keystrokes sent at once (debounce:
-one compile for all of them). Rows are run with the debounce off (``debounce_ms`` 0: the
-latency of the work itself) and at the default (50 ms, what a user gets). The in-process rows
-split the work into the compile (``compile_tree``, what ``rgc check`` runs) and the
-editor's extras. Run as ``.venv/bin/python benchmarks/bench_lsp.py [--repeat N]``.
+valid (a number changes), one that breaks it (a ``}`` is deleted halfway down, so the
+syntax-error recovery runs), and a burst of 10 keystrokes sent at once (the debounce makes
+one compile of them). The protocol rows run with the debounce off (``debounce_ms`` 0: the
+latency of the work itself) and at the default 50 ms (what a user gets).
+
+The in-process rows split the work: the compile ``rgc check`` runs (``compile_tree``), the
+server's incremental path, and the extras computed on the first request. They give wall
+time and CPU time; on a shared machine the wall time includes waiting for a core, the CPU
+time is what the step costs on an idle one. Run as
+``.venv/bin/python benchmarks/bench_lsp.py [--repeat N]``.
 """
 
 from __future__ import annotations
@@ -121,7 +125,7 @@ async def _measure(debounce_ms: int, text: str, repeat: int) -> dict[str, list[f
     c = _Client(debounce_ms)
     await c.start(text)
     valid = text.replace("length: 0.1 m", "length: 0.2 m", 1)
-    broken = text.replace("    p -> q: joint_3\n  }\n}", "    p -> q: joint_3\n  }\n", 1)
+    broken = text.replace("    p -> q: joint_62\n  }\n}", "    p -> q: joint_62\n  }\n", 1)
     assert valid != text and broken != text
     results: dict[str, list[float]] = {"valid edit": [], "syntax error edit": [], "burst of 10": []}
     version = 1
@@ -154,47 +158,49 @@ async def _measure(debounce_ms: int, text: str, repeat: int) -> dict[str, list[f
     return results
 
 
-def _in_process(text: str, repeat: int) -> list[tuple[str, float]]:
+def _in_process(text: str, repeat: int) -> list[tuple[str, float, float]]:
+    """``(step, median wall s, median CPU s)``: CPU time is what the step costs on an idle
+    core, whatever else the machine runs (wall time includes waiting for a core)."""
     from rgdsl.lang.compile import compile_tree
     from rgdsl.lsp.analysis import analyse_text
     from rgdsl.lsp.convert import to_lsp
-    from rgdsl.lsp.incremental import ParseCache
+    from rgdsl.lsp.incremental import ParseCache, salvage
 
     valid = text.replace("length: 0.1 m", "length: 0.2 m", 1)
-    broken = text.replace("    p -> q: joint_3\n  }\n}", "    p -> q: joint_3\n  }\n", 1)
-
-    def median(fn) -> float:
-        samples = []
-        for _ in range(repeat):
-            t0 = time.perf_counter()
-            fn()
-            samples.append(time.perf_counter() - t0)
-        return statistics.median(samples)
-
+    broken = text.replace("    p -> q: joint_62\n  }\n}", "    p -> q: joint_62\n  }\n", 1)
     trees = ParseCache()
-    analyse_text(text, path="big.rg", trees=trees).index  # noqa: B018 (warm)
+    analyse_text(text, path="big.rg", trees=trees).index  # noqa: B018 (warm the caches)
     analyse_text(broken, path="big.rg", trees=trees).index  # noqa: B018
 
-    def edit(new: str) -> None:
-        analyse_text(new, path="big.rg", trees=trees)
+    def median(fn, reset=None) -> tuple[float, float]:
+        wall, cpu = [], []
+        for _ in range(repeat):
+            if reset is not None:
+                reset()
+            t0, c0 = time.perf_counter(), time.process_time()
+            fn()
+            wall.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+        return statistics.median(wall), statistics.median(cpu)
+
+    def back() -> None:  # the edit is measured from the unedited text each time
         analyse_text(text, path="big.rg", trees=trees)
 
     a = analyse_text(text, path="big.rg")
-    return [
-        ("compile_tree (= rgc check), valid", median(lambda: compile_tree(text, path="big.rg"))),
-        ("compile_tree, syntax error", median(lambda: compile_tree(broken, path="big.rg"))),
-        ("analyse_text, valid edit (incremental)", median(lambda: edit(valid)) / 2),
-        ("analyse_text, syntax error edit", median(lambda: edit(broken)) / 2),
+    rows = [
+        ("compile_tree (= rgc check), valid", lambda: compile_tree(text, path="big.rg"), None),
+        ("compile_tree, syntax error", lambda: compile_tree(broken, path="big.rg"), None),
+        ("valid edit (incremental)", lambda: analyse_text(valid, path="big.rg", trees=trees), back),
+        ("syntax error edit", lambda: analyse_text(broken, path="big.rg", trees=trees), back),
         (
-            "name index, on the first request",
-            median(lambda: analyse_text(text, path="big.rg", trees=trees).index),
+            "name index (first request)",
+            lambda: analyse_text(text, path="big.rg", trees=trees).index,
+            None,
         ),
-        (
-            "salvage + index of the broken file",
-            median(lambda: analyse_text(broken, path="big.rg", trees=trees).index),
-        ),
-        ("diagnostics → LSP", median(lambda: [to_lsp(d, a.lines, URI) for d in a.diagnostics])),
+        ("salvage of the broken file", lambda: salvage(broken, path="big.rg", cache=trees), None),
+        ("diagnostics → LSP", lambda: [to_lsp(d, a.lines, URI) for d in a.diagnostics], None),
     ]
+    return [(name, *median(fn, reset)) for name, fn, reset in rows]
 
 
 def main() -> None:
@@ -204,9 +210,9 @@ def main() -> None:
     text = big_grammar()
     n_lines = text.count("\n") + 1
     print(f"grammar: {n_lines} lines, {len(text)} chars; {args.repeat} repeats; median and max")
-    print(f"{'in process':44} {'median ms':>10}")
-    for name, seconds in _in_process(text, args.repeat):
-        print(f"{name:44} {seconds * 1e3:10.1f}")
+    print(f"{'in process':44} {'wall ms':>10} {'CPU ms':>8}")
+    for name, wall, cpu in _in_process(text, args.repeat):
+        print(f"{name:44} {wall * 1e3:10.1f} {cpu * 1e3:8.1f}")
     print()
     print(
         f"{'over the protocol (didChange → diagnostics)':44} {'debounce':>9} "
