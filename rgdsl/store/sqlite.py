@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import sqlite3
 import tempfile
 from collections.abc import Iterator
@@ -70,6 +71,9 @@ CREATE TABLE IF NOT EXISTS training (
     epsilon REAL
 );
 """
+
+#: what reading a damaged file raises (the sqlite3 module decodes TEXT values as UTF-8)
+_READ_ERRORS = (sqlite3.DatabaseError, UnicodeDecodeError)
 
 _EVAL_COLUMNS = (
     "eval_index, iteration, design_hash, rule_names, rule_indices, reward, reason, eval_seed, "
@@ -166,7 +170,7 @@ class Store:
             conn = sqlite3.connect(path, timeout=10.0, isolation_level=None)
             conn.execute("PRAGMA journal_mode=WAL")
             conn.execute("PRAGMA synchronous=FULL")
-        except sqlite3.DatabaseError as err:
+        except _READ_ERRORS as err:
             if lock_fd is not None:
                 os.close(lock_fd)
             raise _wrap(path, err) from err
@@ -244,7 +248,7 @@ class Store:
                     f"a new search with a different --store."
                 )
             store.meta  # noqa: B018 - validate now rather than on first use
-        except sqlite3.DatabaseError as err:
+        except _READ_ERRORS as err:
             store.close()
             raise _wrap(path, err) from err
         except StoreError:
@@ -471,7 +475,7 @@ class Store:
         """The rows of a query, SQLite's errors (a corrupt page met mid-read) as StoreError."""
         try:
             yield from self._conn.execute(sql, params)
-        except sqlite3.DatabaseError as err:
+        except _READ_ERRORS as err:
             raise _wrap(self.path, err) from err
 
     def _transaction(self) -> _Transaction:
@@ -498,6 +502,8 @@ class _Transaction:
                 self.conn.execute("ROLLBACK")
         except sqlite3.DatabaseError as err:
             raise _wrap(self.path, err) from err
+        if isinstance(exc, _READ_ERRORS):  # a statement of the transaction failed
+            raise _wrap(self.path, exc) from exc
 
 
 def _initialised_copy(path: Path, meta: SearchMeta) -> tuple[Path, int | None]:
@@ -575,12 +581,12 @@ def _is_blank(path: Path) -> bool:
     if path.stat().st_size == 0:
         return True
     try:
-        conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        conn = sqlite3.connect(f"{path.absolute().as_uri()}?mode=ro", uri=True)
         try:
             return conn.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()[0] == 0
         finally:
             conn.close()
-    except sqlite3.DatabaseError:
+    except _READ_ERRORS:
         return False
 
 
@@ -683,8 +689,16 @@ def _show(value: Any) -> str:
     return f"the number {value}"
 
 
-def _wrap(path: Path, err: sqlite3.DatabaseError) -> StoreError:
+def _wrap(path: Path, err: sqlite3.DatabaseError | UnicodeDecodeError) -> StoreError:
     text = str(err)
+    if isinstance(err, UnicodeDecodeError) or "decode to UTF-8" in text:
+        column = re.search(r"column '(\w+)'", text)
+        where = f" (in column {column.group(1)!r})" if column else ""
+        return StoreError(
+            f"{path}: not a readable results store: it holds text that is not UTF-8{where}, "
+            f"so the file is damaged. Restore it from a copy, or start a new search with a "
+            f"different --store."
+        )
     if "locked" in text or "busy" in text:
         return StoreError(f"{path}: the results store is locked by another process ({text})")
     if "not a database" in text or "malformed" in text or "corrupt" in text:

@@ -87,6 +87,10 @@ DAMAGES: dict[str, tuple[Callable[[Path], None], tuple[str, ...]]] = {
         _sql("ALTER TABLE evaluations DROP COLUMN info"),
         ("table 'evaluations' has no column 'info'",),
     ),
+    "text not UTF-8": (
+        _sql("UPDATE evaluations SET reason = CAST(x'80ff' AS TEXT) WHERE eval_index = 1"),
+        ("text that is not UTF-8", "--store"),
+    ),
     "another SQLite file": (_other_sqlite, ("not an rgdsl results store",)),
     "not SQLite": (_replace_file(b"PK\x03\x04" + b"zip" * 2000), ("corrupt or not SQLite",)),
 }

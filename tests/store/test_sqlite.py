@@ -139,3 +139,12 @@ def test_a_blank_file_left_by_an_interrupted_create_is_recreated(tmp_path: Path)
     store, resumed = Store.open_or_create(path, _meta())
     with store:
         assert not resumed and store.count_evaluations() == 0
+
+
+@pytest.mark.parametrize("name", ["run#1.sqlite", "what?.sqlite", "50%.sqlite"])
+def test_a_blank_file_is_recreated_whatever_its_name(tmp_path: Path, name: str) -> None:
+    path = tmp_path / name
+    sqlite3.connect(path).execute("PRAGMA journal_mode=WAL").fetchone()
+    store, resumed = Store.open_or_create(path, _meta())
+    with store:
+        assert not resumed and store.meta.backend == "mcts"
