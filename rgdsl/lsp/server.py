@@ -14,6 +14,7 @@ one :class:`Workspace` object owned by the server instance; there is no module-l
 from __future__ import annotations
 
 import asyncio
+import functools
 from dataclasses import dataclass, field
 
 from lsprotocol import types
@@ -38,12 +39,22 @@ DEFAULT_DEBOUNCE_MS = 50
 
 
 @dataclass
+class _Job:
+    """The pending compile of one document: its debounce timer, then the compile itself."""
+
+    timer: asyncio.Task[None] | None = None
+    compiling: bool = False
+    again: bool = False
+
+
+@dataclass
 class Workspace:
     """Per-server state: the latest analysis of each open document and pending compiles."""
 
     debounce_s: float = DEFAULT_DEBOUNCE_MS / 1000
     analyses: dict[str, Analysis] = field(default_factory=dict)
-    pending: dict[str, asyncio.Task[None]] = field(default_factory=dict)
+    pending: dict[str, _Job] = field(default_factory=dict)
+    open: set[str] = field(default_factory=set)
     counts: DesignCounts = field(default_factory=DesignCounts)
     trees: ParseCache = field(default_factory=ParseCache)
 
@@ -90,29 +101,48 @@ class RgLanguageServer(LanguageServer):
         )
 
     def schedule(self, uri: str) -> None:
-        """(Re)start the debounce timer of ``uri``."""
-        old = self.state.pending.pop(uri, None)
-        if old is not None:
-            old.cancel()
-        self.state.pending[uri] = asyncio.ensure_future(self._compile_later(uri))
+        """(Re)start the debounce timer of ``uri``; during a compile, ask for another after it
+        (a compile in its thread cannot be stopped, so none is started beside it)."""
+        job = self.state.pending.get(uri)
+        if job is not None and job.compiling:
+            job.again = True
+            return
+        if job is not None and job.timer is not None:
+            job.timer.cancel()
+        job = _Job()
+        self.state.pending[uri] = job
+        job.timer = asyncio.ensure_future(self._compile_later(uri, job))
 
-    async def _compile_later(self, uri: str) -> None:
+    async def _compile_later(self, uri: str, job: _Job) -> None:
         await asyncio.sleep(self.state.debounce_s)
-        doc = self.workspace.get_text_document(uri)
-        text, version = doc.source, doc.version
-        cached = self.state.analyses.get(uri)
-        if cached is None or cached.version != version or cached.text != text:
-            loop = asyncio.get_running_loop()
-            path, enc, trees = self._path(uri), self._encoding(), self.state.trees
-            cached = await loop.run_in_executor(
-                None,
-                lambda: analyse_text(text, path=path, version=version, encoding=enc, trees=trees),
-            )
-            current = self.workspace.get_text_document(uri)
-            if current.version != version or current.source != text:
-                return  # edited meanwhile: the newer timer publishes
-            self._store(uri, cached)
-        self.state.pending.pop(uri, None)
+        job.compiling = True
+        while True:
+            job.again = False
+            doc = self.workspace.get_text_document(uri)
+            text, version = doc.source, doc.version
+            cached = self.state.analyses.get(uri)
+            if cached is None or cached.version != version or cached.text != text:
+                loop = asyncio.get_running_loop()
+                path, enc, trees = self._path(uri), self._encoding(), self.state.trees
+                cached = await loop.run_in_executor(
+                    None,
+                    functools.partial(
+                        analyse_text,
+                        text,
+                        path=path,
+                        version=version,
+                        encoding=enc,
+                        trees=trees,
+                    ),
+                )
+            if not job.again:
+                break
+            await asyncio.sleep(self.state.debounce_s)  # edited meanwhile: compile the newest
+        if self.state.pending.get(uri) is job:
+            del self.state.pending[uri]
+        if uri not in self.state.open:
+            return  # closed meanwhile
+        self._store(uri, cached)
         self.publish(uri, cached)
 
     def ref_at(self, uri: str, pos: types.Position) -> tuple[Analysis, Index, Ref] | None:
@@ -170,6 +200,7 @@ def create_server() -> RgLanguageServer:
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: RgLanguageServer, params: types.DidOpenTextDocumentParams) -> None:
         uri = params.text_document.uri
+        ls.state.open.add(uri)
         ls.publish(uri, ls.analyse(uri))
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
@@ -179,9 +210,10 @@ def create_server() -> RgLanguageServer:
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: RgLanguageServer, params: types.DidCloseTextDocumentParams) -> None:
         uri = params.text_document.uri
-        task = ls.state.pending.pop(uri, None)
-        if task is not None:
-            task.cancel()
+        ls.state.open.discard(uri)
+        job = ls.state.pending.pop(uri, None)
+        if job is not None and job.timer is not None and not job.compiling:
+            job.timer.cancel()
         ls.state.analyses.pop(uri, None)
         ls.text_document_publish_diagnostics(
             types.PublishDiagnosticsParams(uri=uri, diagnostics=[])
