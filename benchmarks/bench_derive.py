@@ -2,12 +2,18 @@
 
 Run: ``.venv/bin/python benchmarks/bench_derive.py``. Prints microseconds per operation,
 measured over states visited by seeded random derivations (search generates many thousands of
-these, so each step should stay well under a millisecond).
+these, so each step should stay well under a millisecond), then seconds for large designs
+(1k, 10k and 100k links, walker-shaped): the canonical hash, the robot, writing and reading
+the design file. ``--large-only`` prints only the second table.
 """
 
 from __future__ import annotations
 
+import json
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -50,7 +56,49 @@ def timed(fn, items) -> float:
     return (time.perf_counter() - t) / len(items) * 1e6
 
 
+def large_rows() -> None:
+    """Seconds per operation on designs of 1k, 10k and 100k links (each once: they are slow
+    enough to time alone, and the point is how they grow)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "derive"))
+    from derive_fixtures import large_design
+
+    from rgdsl.derive.designfile import graph_to_dict, load_design
+
+    print(f"{'links':>7} {'nodes':>7} {'hash':>7} {'robot':>7} {'save':>7} {'load':>7} {'MB':>6}")
+    for links in (1_000, 10_000, 100_000):
+        G = large_design(links // 5, fanout=3)
+        t0 = time.perf_counter()
+        h = canonical_hash(G)
+        t1 = time.perf_counter()
+        robot = build_robot(G)
+        t2 = time.perf_counter()
+        content = {
+            "format": "rgdsl-design",
+            "version": 1,
+            "grammar": {"name": "large", "hash": "0"},
+            "derivation": [],
+            "complete": True,
+            "design_hash": h,
+            "graph": graph_to_dict(G),
+        }
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "large.json"
+            path.write_text(json.dumps(content, indent=1))
+            t3 = time.perf_counter()
+            load_design(path)
+            t4 = time.perf_counter()
+            mb = path.stat().st_size / 1e6
+        print(
+            f"{len(robot.links):>7} {len(G):>7} {t1 - t0:>7.2f} {t2 - t1:>7.2f} "
+            f"{t3 - t2:>7.2f} {t4 - t3:>7.2f} {mb:>6.1f}"
+        )
+    print("(seconds, one core; load = read, validate, rebuild and re-hash)")
+
+
 def main() -> None:
+    if "--large-only" in sys.argv:
+        large_rows()
+        return
     g = load()
     S = states(g, 200)
     pairs = []
@@ -92,6 +140,8 @@ def main() -> None:
     print(f"{'operation':<{width}}  {'time':>10}  note")
     for name, value, note in rows:
         print(f"{name:<{width}}  {value:>10}  {note}")
+    print()
+    large_rows()
 
 
 if __name__ == "__main__":

@@ -267,7 +267,8 @@ def load_design(
                 f"its derivation does not replay ({err})",
                 "Re-derive the design with this grammar",
             ) from None
-        if not force and canonical_hash(G) != data.get("design_hash"):
+        design_hash = canonical_hash(G)
+        if not force and design_hash != data.get("design_hash"):
             raise _fail(
                 p,
                 "its derivation yields a different design than the recorded one",
@@ -275,7 +276,8 @@ def load_design(
             )
     else:
         G = graph_from_dict(data["graph"])
-        if canonical_hash(G) != data.get("design_hash"):
+        design_hash = canonical_hash(G)
+        if design_hash != data.get("design_hash"):
             raise _fail(
                 p,
                 "its graph section does not match its recorded design_hash",
@@ -288,4 +290,4 @@ def load_design(
             "the design is partial (it still has nonterminals), but a complete design is needed",
             "Derive it further until `rgc derive` reports it complete",
         )
-    return Design(p, derivation, G, complete, canonical_hash(G))
+    return Design(p, derivation, G, complete, design_hash)
