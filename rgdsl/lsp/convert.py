@@ -1,14 +1,17 @@
 """Compiler diagnostics → LSP diagnostics, with the same code, range and related places.
 
 The message is the compiler's; its ``help`` and ``notes`` follow on their own lines, as in
-``rgc check``'s human output. Messages that point at another place of the file ("first
-given at standard.rg:12:3") get that place as LSP related information, so an editor can jump
-to the other declaration.
+``rgc check``'s human output, and the code links to its ``rgc explain`` page. Messages that
+point at another place of the file ("first given at standard.rg:12:3") get that place as LSP
+related information, so an editor can jump to the other declaration.
 """
 
 from __future__ import annotations
 
 import re
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
 
 from lsprotocol import types
 
@@ -59,6 +62,20 @@ def to_lsp(diag: Diagnostic, lines: LineIndex, uri: str) -> types.Diagnostic:
         message=message,
         severity=_SEVERITY[diag.severity],
         code=diag.code,
+        code_description=_explanation(diag.code),
         source=SOURCE,
         related_information=related or None,
     )
+
+
+@lru_cache(maxsize=256)
+def _explanation(code: str) -> types.CodeDescription | None:
+    """A link to the code's ``rgc explain`` page (the shipped file), so the editor can open
+    it from the diagnostic."""
+    page = resources.files("rgdsl.lang").joinpath("explanations", f"{code}.md")
+    if not page.is_file():
+        return None
+    try:
+        return types.CodeDescription(href=Path(str(page)).resolve().as_uri())
+    except ValueError:  # not a real file (a zipped install): no link
+        return None

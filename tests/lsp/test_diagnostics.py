@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
 import pytest
 from lsprotocol import types
 from pytest_lsp import LanguageClient
@@ -118,3 +121,11 @@ async def test_closing_a_document_clears_its_diagnostics(client: LanguageClient)
         types.DidCloseTextDocumentParams(text_document=types.TextDocumentIdentifier(uri=uri))
     )
     assert await wait_diagnostics(client, uri) == []
+
+
+async def test_the_code_links_to_its_explain_page(client: LanguageClient) -> None:
+    uri = await open_doc(client, TYPO)
+    (d,) = client.diagnostics[uri]
+    href = d.code_description.href
+    assert href.startswith("file://") and href.endswith("/RG201.md")
+    assert Path(unquote(urlparse(href).path)).read_text().startswith("# RG201: ")
