@@ -234,3 +234,14 @@ def test_the_cli_prints_the_paragraph_and_exits_1(content: dict, tmp_path: Path)
     assert result.exit_code == 1
     assert "graph.nodes[1].link.radius takes a number" in result.output
     assert "Traceback" not in result.output
+
+
+def test_a_graph_over_the_node_limit_is_refused_before_it_is_built(
+    content: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr("rgdsl.derive.design_check.MAX_DESIGN_NODES", 5)
+    path = _write(tmp_path, json.loads(json.dumps(content)))
+    with pytest.raises(
+        DesignFileError, match=r"graph.nodes has 9 entries, more than the limit of 5"
+    ):
+        load_design(path)
