@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import pickle
 from collections.abc import Callable
 from pathlib import Path
@@ -10,6 +11,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from rgdsl.diag import PluginError, StoreError
 from rgdsl.search import SearchBackend, get_backend, run_search
@@ -262,3 +265,71 @@ class _Leaky(RandomSearch):
 def test_a_backend_whose_state_is_not_data_is_a_plugin_error(space) -> None:
     with pytest.raises(PluginError, match="'leaky' returned a checkpoint state that is not JSON"):
         _Leaky(space).checkpoint()
+
+
+def _paths(value: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    """Every place in a JSON tree (encoded arrays count as one leaf each)."""
+    out = [prefix]
+    if isinstance(value, dict) and set(value) != {"dtype", "shape", "data"}:
+        for k, v in value.items():
+            out += _paths(v, (*prefix, k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            out += _paths(v, (*prefix, i))
+    return out
+
+
+JSON = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(2**70), 2**70)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=8),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner),
+    max_leaves=8,
+)
+
+
+def _mutate(blob: bytes, where: int, value: Any, delete: bool) -> bytes:
+    data = json.loads(blob)
+    paths = _paths(data)[1:]
+    path = paths[where % len(paths)]
+    parent = data
+    for key in path[:-1]:
+        parent = parent[key]
+    if delete:
+        del parent[path[-1]]
+    else:
+        parent[path[-1]] = value
+    return json.dumps(data).encode()
+
+
+def _restores_or_refuses(name: str, blob: bytes) -> None:
+    backend = _backend(name, ToySpace(), seed=1)
+    try:
+        backend.restore(blob)
+    except CheckpointError:
+        return
+    _advance(backend, 2)  # a checkpoint that restores must also run
+
+
+_FUZZ = dict(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@pytest.mark.parametrize("name", sorted(CONFIGS))
+@settings(max_examples=30, derandomize=True, **_FUZZ)
+@given(where=st.integers(0, 10**6), value=JSON, delete=st.booleans())
+def test_a_mutated_checkpoint_restores_or_is_refused_cleanly(
+    saved: dict[str, bytes], name: str, where: int, value: Any, delete: bool
+) -> None:
+    _restores_or_refuses(name, _mutate(saved[name], where, value, delete))
+
+
+@pytest.mark.fuzz
+@pytest.mark.parametrize("name", sorted(CONFIGS))
+@settings(max_examples=int(os.environ.get("RGDSL_FUZZ_EXAMPLES", "1000")), **_FUZZ)
+@given(where=st.integers(0, 10**6), value=JSON, delete=st.booleans())
+def test_fuzz_long_mutated_checkpoints(
+    saved: dict[str, bytes], name: str, where: int, value: Any, delete: bool
+) -> None:
+    _restores_or_refuses(name, _mutate(saved[name], where, value, delete))

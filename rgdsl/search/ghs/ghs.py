@@ -404,54 +404,52 @@ def _weights(value: Any, live: dict[str, torch.Tensor]) -> dict[str, torch.Tenso
 def _optimizer_state(
     value: Any, live_groups: list[dict[str, Any]], params: list[torch.Tensor]
 ) -> dict[str, Any]:
-    """Adam's saved ``state_dict``: per-parameter tensors shaped like their parameter (or
-    scalars, the step counts) and hyperparameter groups matching the live optimizer's."""
+    """Adam's saved ``state_dict``: for each trained parameter its step count (a float32
+    scalar >= 1) and moments (dtype and shape of the parameter; second moments >= 0). The
+    hyperparameters come from the search's config (which the store's meta pins), so saved ones
+    must equal the live optimizer's: a checkpoint cannot switch on ``fused`` or
+    ``capturable``, say."""
     saved = ck.as_dict(value, "state.optimizer")
-    per_param: dict[int, dict[str, Any]] = {}
-    raw_state = ck.as_dict(ck.field(saved, "state", "state.optimizer"), "state.optimizer.state")
-    for key, entry in raw_state.items():
-        where = f"state.optimizer.state[{key!r}]"
-        if not key.isdigit() or int(key) >= len(params):
-            raise ck.CheckpointError(f"{where}: not a parameter index below {len(params)}")
-        param = params[int(key)]
-        values: dict[str, Any] = {}
-        for name, v in ck.as_dict(entry, where).items():
-            at = f"{where}[{name!r}]"
-            if isinstance(v, dict):
-                array = ck.decode_array(v, at)
-                if array.shape not in ((), tuple(param.shape)):
-                    raise ck.CheckpointError(
-                        f"{at}: shape {list(array.shape)}, expected [] or {list(param.shape)}"
-                    )
-                values[name] = torch.from_numpy(array.copy())
-            else:
-                values[name] = ck.as_float(v, at)
-        per_param[int(key)] = values
     groups = ck.as_list(
         ck.field(saved, "param_groups", "state.optimizer"),
         "state.optimizer.param_groups",
         length=len(live_groups),
     )
-    checked = []
     for i, (group, live) in enumerate(zip(groups, live_groups, strict=True)):
         where = f"state.optimizer.param_groups[{i}]"
         group = ck.as_dict(group, where)
-        if set(group) != set(live) or group.get("params") != live["params"]:
-            raise ck.CheckpointError(f"{where}: not this optimizer's settings")
-        checked.append({k: _group_value(v, live[k], f"{where}[{k!r}]") for k, v in group.items()})
+        for k, v in group.items():  # settings only one torch version has are left out
+            mine = list(live[k]) if isinstance(live.get(k), tuple) else live.get(k)
+            if k in live and v != mine:
+                raise ck.CheckpointError(
+                    f"{where}[{k!r}]: {v!r}, but this search's optimizer has {mine!r}"
+                )
+    checked = live_groups  # equal to the saved ones wherever both have a setting
+    amsgrad = any(g.get("amsgrad") for g in checked)
+    keys = {"step", "exp_avg", "exp_avg_sq"} | ({"max_exp_avg_sq"} if amsgrad else set())
+    per_param: dict[int, dict[str, Any]] = {}
+    raw_state = ck.as_dict(ck.field(saved, "state", "state.optimizer"), "state.optimizer.state")
+    for key, entry in raw_state.items():
+        where = f"state.optimizer.state[{key!r}]"
+        if not (key.isascii() and key.isdigit()) or int(key) >= len(params):
+            raise ck.CheckpointError(f"{where}: not a parameter index below {len(params)}")
+        param = params[int(key)]
+        entry = ck.as_dict(entry, where)
+        if set(entry) != keys:
+            raise ck.CheckpointError(f"{where}: expected the Adam entries {sorted(keys)}")
+        step = ck.decode_array(entry["step"], f"{where}['step']", dtype="float32", shape=())
+        if not (np.isfinite(step) and step >= 1 and step == np.round(step)):
+            raise ck.CheckpointError(f"{where}['step']: {step} is not a step count")
+        values = {"step": torch.from_numpy(step.copy())}
+        for name in sorted(keys - {"step"}):
+            moment = ck.decode_array(
+                entry[name],
+                f"{where}[{name!r}]",
+                dtype=_dtype_name(param),
+                shape=tuple(param.shape),
+            )
+            if name != "exp_avg" and not (moment >= 0).all():
+                raise ck.CheckpointError(f"{where}[{name!r}]: a second moment is negative")
+            values[name] = torch.from_numpy(moment.copy())
+        per_param[int(key)] = values
     return {"state": per_param, "param_groups": checked}
-
-
-def _group_value(value: Any, live: Any, where: str) -> Any:
-    """A saved hyperparameter, of the same kind as the live one (betas back to a tuple)."""
-    if isinstance(live, tuple):
-        items = ck.as_list(value, where, length=len(live))
-        return tuple(ck.as_float(x, f"{where}[{j}]") for j, x in enumerate(items))
-    if isinstance(live, list):
-        return live  # the parameter indices, already compared
-    if live is None or isinstance(live, bool):
-        return None if value is None else ck.as_bool(value, where)
-    if isinstance(live, int | float):
-        ck.as_float(value, where)
-        return value
-    return ck.as_str(value, where)
