@@ -84,33 +84,81 @@ def produced(rule: Rule) -> set[str]:
 
 
 def _productive(grammar: Grammar) -> set[str]:
-    terminals = {s.name for s in grammar.symbols if s.terminal}
-    good = set(terminals)
-    changed = True
-    while changed:
-        changed = False
-        for rule in grammar.rules:
-            if produced(rule) <= good:
-                new = consumed(rule) - good
-                if new:
-                    good |= new
-                    changed = True
+    """Least fixpoint: a rule whose products are all productive makes what it consumes so.
+
+    Worklist form (each rule waits on a count of its unproductive products), linear in the
+    grammar's size; repeated passes over all rules were quadratic in the number of rules.
+    """
+    good = {s.name for s in grammar.symbols if s.terminal}
+    consumes = [consumed(rule) for rule in grammar.rules]
+    waiting: list[int] = []
+    by_product: dict[str, list[int]] = {}
+    for i, rule in enumerate(grammar.rules):
+        missing = produced(rule) - good
+        waiting.append(len(missing))
+        for sym in missing:
+            by_product.setdefault(sym, []).append(i)
+    ready = [i for i, count in enumerate(waiting) if count == 0]
+    while ready:
+        for sym in consumes[ready.pop()] - good:
+            good.add(sym)
+            for j in by_product.get(sym, ()):
+                waiting[j] -= 1
+                if waiting[j] == 0:
+                    ready.append(j)
     return good
 
 
 def _reachable(grammar: Grammar) -> tuple[set[str], set[int]]:
+    """Least fixpoint: a rule whose requirements are all reachable makes its products so.
+
+    Worklist form, linear in the grammar's size (see :func:`_productive`).
+    """
     symbols = {grammar.start}
     rules: set[int] = set()
-    changed = True
-    while changed:
-        changed = False
-        for i, rule in enumerate(grammar.rules):
-            if i not in rules and required(rule) <= symbols:
-                rules.add(i)
-                new = produced(rule) - symbols
-                symbols |= new
-                changed = True
+    produces = [produced(rule) for rule in grammar.rules]
+    waiting: list[int] = []
+    by_requirement: dict[str, list[int]] = {}
+    for i, rule in enumerate(grammar.rules):
+        missing = required(rule) - symbols
+        waiting.append(len(missing))
+        for sym in missing:
+            by_requirement.setdefault(sym, []).append(i)
+    ready = [i for i, count in enumerate(waiting) if count == 0]
+    while ready:
+        i = ready.pop()
+        rules.add(i)
+        for sym in produces[i] - symbols:
+            symbols.add(sym)
+            for j in by_requirement.get(sym, ()):
+                waiting[j] -= 1
+                if waiting[j] == 0:
+                    ready.append(j)
     return symbols, rules
+
+
+def _has_cycle(succ: dict[int, set[int]]) -> bool:
+    """Does the directed graph ``succ`` have a cycle? (Iterative DFS: a rule may have a
+    chain of thousands of nodes, deeper than Python's recursion limit.)"""
+    state: dict[int, int] = {}  # 1: on the DFS stack, 2: done
+    for root in succ:
+        if root in state:
+            continue
+        state[root] = 1
+        stack = [(root, iter(succ.get(root, ())))]
+        while stack:
+            v, successors = stack[-1]
+            for w in successors:
+                if state.get(w) == 1:
+                    return True
+                if w not in state:
+                    state[w] = 1
+                    stack.append((w, iter(succ.get(w, ()))))
+                    break
+            else:
+                state[v] = 2
+                stack.pop()
+    return False
 
 
 def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
@@ -150,28 +198,16 @@ def _tree_checks(rule: Rule, out: list[Diagnostic]) -> None:
     succ: dict[int, set[int]] = {}
     for e in rule.rhs_edges:
         succ.setdefault(e.source, set()).add(e.target)
-    state: dict[int, int] = {}
-
-    def visit(v: int) -> bool:
-        state[v] = 1
-        for w in succ.get(v, ()):
-            if state.get(w) == 1 or (w not in state and visit(w)):
-                return True
-        state[v] = 2
-        return False
-
-    for v in list(succ):
-        if v not in state and visit(v):
-            out.append(
-                _warn(
-                    "RG329",
-                    f"rule '{rule.name}': the right-hand edges form a directed cycle, "
-                    "which cannot be unfolded into a robot",
-                    rule.span,
-                    "remove an edge of the cycle",
-                )
+    if _has_cycle(succ):
+        out.append(
+            _warn(
+                "RG329",
+                f"rule '{rule.name}': the right-hand edges form a directed cycle, "
+                "which cannot be unfolded into a robot",
+                rule.span,
+                "remove an edge of the cycle",
             )
-            break
+        )
 
 
 def analyse(

@@ -105,7 +105,6 @@ class _Lowering:
         self.types: dict[str, ComponentType | None] = {}
         self.used_symbols: set[str] = set()
         self.used_types: set[str] = set()
-        self._resolving: set[str] = set()
 
     # ---- helpers -----------------------------------------------------------------------
     def error(self, code: str, message: str, span: Span | None, help: str | None = None) -> None:
@@ -269,22 +268,34 @@ class _Lowering:
 
     # ---- component types ---------------------------------------------------------------
     def component(self, name: str) -> ComponentType | None:
+        """The type ``name``, resolved through its ``from`` chain.
+
+        The chain is walked first and built deepest-first, so a chain of thousands of types
+        costs no recursion (it used to be a ``RecursionError``). A chain that loops back is
+        reported once, at the type where the loop closes (RG210).
+        """
         if name in self.types:
             return self.types[name]
-        decl = self.type_decls[name]
-        if name in self._resolving:
+        chain: list[str] = []
+        on_chain: set[str] = set()
+        cur: str | None = name
+        while cur is not None and cur not in self.types and cur not in on_chain:
+            chain.append(cur)
+            on_chain.add(cur)
+            decl = self.type_decls[cur]
+            base = decl.base.text if decl.base is not None else None
+            ok = base in self.type_decls and self.type_decls[base].kind == decl.kind
+            cur = base if ok else None
+        if cur is not None and cur in on_chain:  # the chain loops back to `cur`
             self.error(
                 "RG210",
-                f"type '{name}' inherits from itself (a cycle of `from`)",
-                decl.name.span,
+                f"type '{cur}' inherits from itself (a cycle of `from`)",
+                self.type_decls[cur].name.span,
             )
-            self.types[name] = None
-            return None
-        self._resolving.add(name)
-        result = self._build_component(decl)
-        self._resolving.discard(name)
-        self.types[name] = result
-        return result
+            self.types[cur] = None
+        for link in reversed(chain):
+            self.types[link] = self._build_component(self.type_decls[link])
+        return self.types[name]
 
     def _build_component(self, decl: ast.TypeDecl) -> ComponentType | None:
         kind: Kind = "node" if decl.kind == "link" else "edge"
