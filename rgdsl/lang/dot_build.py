@@ -19,7 +19,7 @@ from rgdsl.derive.rule import (
     Rule,
 )
 from rgdsl.diag import Diagnostic, Severity, Span
-from rgdsl.lang.dot_lex import diag
+from rgdsl.lang.dot_lex import diag, quoted
 from rgdsl.lang.dot_parse import Attr, Digraph, Edge, Node
 
 __all__ = ["JOINT_SYMBOL", "LINK_SYMBOL", "Builder"]
@@ -94,8 +94,9 @@ class Builder:
             if label:
                 self.warn(
                     "RG163",
-                    f"rule {rule!r}: label {label!r} of node {node.name!r} is dropped: a node "
-                    f"with a shape is a terminal {LINK_SYMBOL!r}",
+                    f"rule {quoted(rule)}: label {quoted(label)} of node {quoted(node.name)} "
+                    "is dropped: a node "
+                    f"with a shape is a terminal {quoted(LINK_SYMBOL)}",
                     attrs["label"].span,
                 )
             return NodeLabel(LINK_SYMBOL, _link_attrs(attrs))
@@ -110,15 +111,17 @@ class Builder:
         if "scale" in attrs and attrs["scale"].value != 1.0:
             self.warn(
                 "RG163",
-                f"rule {rule!r}: edge attribute 'scale' is ignored (the original never applies it)",
+                f"rule {quoted(rule)}: edge attribute 'scale' is ignored (the original never "
+                "applies it)",
                 attrs["scale"].span,
             )
         if _get(attrs, "type", "none") != "none":
             if label:
                 self.warn(
                     "RG163",
-                    f"rule {rule!r}: label {label!r} of edge {edge.tail!r} -> {edge.head!r} is "
-                    f"dropped: an edge with a type is a terminal {JOINT_SYMBOL!r}",
+                    f"rule {quoted(rule)}: label {quoted(label)} of edge {quoted(edge.tail)} -> "
+                    f"{quoted(edge.head)} is "
+                    f"dropped: an edge with a type is a terminal {quoted(JOINT_SYMBOL)}",
                     attrs["label"].span,
                 )
             return EdgeLabel(JOINT_SYMBOL, _joint_attrs(attrs), mirror=mirror)
@@ -154,7 +157,7 @@ class Builder:
             if sub not in g.subgraphs:
                 self.error(
                     "RG155",
-                    f"rule {name!r} has no subgraph {sub!r}",
+                    f"rule {quoted(name)} has no subgraph {quoted(sub)}",
                     g.span,
                     f"add `subgraph {sub} {{ ... }}` (the "
                     f"{'pattern' if sub == 'L' else 'replacement'})",
@@ -166,7 +169,7 @@ class Builder:
             if not ({"L", "R"} & node.subgraphs):
                 self.error(
                     "RG156",
-                    f"rule {name!r}: node {node.name!r} is in neither L nor R",
+                    f"rule {quoted(name)}: node {quoted(node.name)} is in neither L nor R",
                     node.span,
                     "declare it inside `subgraph L` or `subgraph R`",
                 )
@@ -175,7 +178,8 @@ class Builder:
             if {"L", "R"} <= edge.subgraphs:
                 self.error(
                     "RG157",
-                    f"rule {name!r}: edge {edge.tail!r} -> {edge.head!r} is in both L and R",
+                    f"rule {quoted(name)}: edge {quoted(edge.tail)} -> {quoted(edge.head)} is in "
+                    "both L and R",
                     edge.span,
                     "write it once in L and once in R, paired with the same id",
                 )
@@ -183,7 +187,8 @@ class Builder:
             elif not ({"L", "R"} & edge.subgraphs):
                 self.error(
                     "RG156",
-                    f"rule {name!r}: edge {edge.tail!r} -> {edge.head!r} is in neither L nor R "
+                    f"rule {quoted(name)}: edge {quoted(edge.tail)} -> {quoted(edge.head)} is in "
+                    "neither L nor R "
                     "(the original would silently drop it)",
                     edge.span,
                     "move it inside `subgraph L` or `subgraph R`",
@@ -201,7 +206,7 @@ class Builder:
                     first = seen[eid].span
                     self.error(
                         "RG158",
-                        f"rule {name!r}: edge id {eid!r} is used twice in {side} "
+                        f"rule {quoted(name)}: edge id {quoted(eid)} is used twice in {side} "
                         f"(first at {first})",
                         e.attrs["id"].span,
                         "ids pair one L edge with one R edge; give each its own id",
@@ -216,7 +221,7 @@ class Builder:
         if not lhs:
             self.error(
                 "RG167",
-                f"rule {name!r}: subgraph L is empty, so the rule has nothing to match",
+                f"rule {quoted(name)}: subgraph L is empty, so the rule has nothing to match",
                 g.subgraphs["L"],
                 'put at least one node in L, e.g. `body [require_label="body"]`',
             )
@@ -250,7 +255,7 @@ class Builder:
                 if label is None:
                     self.error(
                         "RG161",
-                        f"rule {name!r}: kept node {n.name!r} requires a label "
+                        f"rule {quoted(name)}: kept node {quoted(n.name)} requires a label "
                         "but gets no new label or shape; the original would erase its "
                         "label, which rgdsl cannot express",
                         n.span,
@@ -262,7 +267,7 @@ class Builder:
                 if changed:
                     self.warn(
                         "RG162",
-                        f"rule {name!r}: kept node {n.name!r} gets attributes "
+                        f"rule {quoted(name)}: kept node {quoted(n.name)} gets attributes "
                         f"({', '.join(changed)}) without a require_label; the original "
                         "merges only non-default attributes into whatever host node "
                         "matched, so the imported rule may differ on non-default hosts",
@@ -277,7 +282,7 @@ class Builder:
             if label is None:
                 self.error(
                     "RG161",
-                    f"rule {name!r}: created node {n.name!r} has no label and no shape",
+                    f"rule {quoted(name)}: created node {quoted(n.name)} has no label and no shape",
                     n.span,
                     'give it label="SYMBOL" or a shape',
                 )
@@ -293,7 +298,7 @@ class Builder:
                     effect = "deleted" if side == "L" else "created (the id is dropped)"
                     self.warn(
                         "RG166",
-                        f"rule {name!r}: edge id {eid!r} in {side} has no partner in "
+                        f"rule {quoted(name)}: edge id {quoted(eid)} in {side} has no partner in "
                         f"{'R' if side == 'L' else 'L'}, so the edge is {effect}",
                         e.attrs["id"].span,
                         "give the L edge and the R edge the same id to preserve the host edges",
@@ -306,8 +311,8 @@ class Builder:
                 if extra:
                     self.warn(
                         "RG163",
-                        f"rule {name!r}: attributes ({', '.join(extra)}) of "
-                        f"preserved edge {eid!r} are ignored: the matched host edges keep "
+                        f"rule {quoted(name)}: attributes ({', '.join(extra)}) of "
+                        f"preserved edge {quoted(eid)} are ignored: the matched host edges keep "
                         "their own",
                         e.attrs[extra[0]].span,
                     )

@@ -98,7 +98,7 @@ from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, GrammarError, Span
 from rgdsl.lang.dot_build import JOINT_SYMBOL, LINK_SYMBOL, Builder
-from rgdsl.lang.dot_lex import diag, lex
+from rgdsl.lang.dot_lex import diag, lex, quoted
 from rgdsl.lang.dot_parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, decode_source
 
@@ -203,7 +203,7 @@ def import_dot(
         if g.name is not None and g.name in seen:
             builder.error(
                 "RG153",
-                f"rule {g.name!r} is defined twice (first at {seen[g.name]})",
+                f"rule {quoted(g.name)} is defined twice (first at {seen[g.name]})",
                 g.span,
                 "rename one of the digraphs",
             )
@@ -229,7 +229,7 @@ def import_dot(
     for label, kind, span in clashes:
         builder.error(
             "RG165",
-            f"{kind} label {label!r} clashes with "
+            f"{kind} label {quoted(label)} clashes with "
             + ("a terminal symbol" if label in (LINK_SYMBOL, JOINT_SYMBOL) else "a node label")
             + " of the same name; a symbol has one meaning",
             span,

@@ -12,7 +12,14 @@ from dataclasses import dataclass
 
 from rgdsl.diag import Diagnostic, Severity, Span
 
-__all__ = ["Tok", "diag", "lex"]
+__all__ = ["Tok", "diag", "lex", "quoted"]
+
+
+def quoted(text: str, limit: int = 40) -> str:
+    """``text`` in quotes for a message; a 5,000-character value is not repeated in full."""
+    if len(text) > limit:
+        text = f"{text[: limit - 10]}...{text[-5:]}"
+    return repr(text)
 
 
 def diag(

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rgdsl.diag import Diagnostic, Severity, Span
-from rgdsl.lang.dot_lex import Tok, diag
+from rgdsl.lang.dot_lex import Tok, diag, quoted
 from rgdsl.lang.dot_values import EDGE_ATTRS, NODE_ATTRS, BadValue
 
 __all__ = ["MAX_DOT_DEPTH", "MAX_DOT_EDGES", "Attr", "Digraph", "Edge", "Node", "Parser"]
@@ -110,7 +110,7 @@ class Parser:
 
     def fail(self, expected: str, help: str | None = None) -> _Sync:
         t = self.tok
-        found = "end of file" if t.kind == "eof" else repr(t.text)
+        found = "end of file" if t.kind == "eof" else quoted(t.text)
         g = self.graph
         if g is not None and (
             t.kind == "eof" or (t.kind == "kw" and t.text in ("digraph", "strict"))
@@ -122,7 +122,8 @@ class Parser:
             self.diags.append(
                 diag(
                     "RG150",
-                    f"digraph {g.name!r} is not closed: {where} comes before its '}}' "
+                    f"{'digraph ' + quoted(g.name) if g.name else 'the unnamed digraph'} is "
+                    f"not closed: {where} comes before its '}}' "
                     f"(expected {expected})",
                     g.span,
                     help
@@ -309,8 +310,8 @@ class Parser:
         while self.accept("punct", "["):
             while not self.accept("punct", "]"):
                 key = self.expect("id", None, "an attribute name or ']'")
-                self.expect("punct", "=", f"'=' after attribute {key.text!r}")
-                value = self.expect("id", None, f"a value for attribute {key.text!r}")
+                self.expect("punct", "=", f"'=' after attribute {quoted(key.text)}")
+                value = self.expect("id", None, f"a value for attribute {quoted(key.text)}")
                 items.append((key, value))
                 while self.accept("punct", ",") or self.accept("punct", ";"):
                     pass
@@ -329,7 +330,7 @@ class Parser:
                 self.diags.append(
                     diag(
                         "RG159",
-                        f"unknown {kind} attribute {key.text!r} is ignored "
+                        f"unknown {kind} attribute {quoted(key.text)} is ignored "
                         f"(known: {', '.join(sorted(table))})",
                         where,
                         hint,
@@ -345,7 +346,8 @@ class Parser:
                 self.diags.append(
                     diag(
                         "RG160",
-                        f"bad value {value.text!r} for {kind} attribute {key.text!r}: {err}",
+                        f"bad value {quoted(value.text)} for {kind} attribute "
+                        f"{quoted(key.text)}: {err}",
                         self.span(value),
                         err.hint,
                     )

@@ -142,7 +142,7 @@ class _Lowering:
             if first.version not in LANGUAGE_VERSIONS:
                 self.error(
                     "RG122",
-                    f"unsupported language version {first.version!r}",
+                    f"unsupported language version '{_shown(first.version)}'",
                     first.span,
                     f"this rgdsl reads version {', '.join(LANGUAGE_VERSIONS)}",
                 )

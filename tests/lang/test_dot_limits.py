@@ -119,3 +119,18 @@ def test_a_given_start_symbol_that_is_no_label_is_located() -> None:
     g, diags = import_dot(RULE, path="s.dot", start="nope")
     [d] = [d for d in diags if d.is_error]
     assert g is None and d.code == "RG164" and d.span is not None and d.span.path == "s.dot"
+
+
+def test_an_unclosed_unnamed_digraph_is_described_in_words() -> None:
+    _, [d] = import_dot("digraph { subgraph L { a ", path="u.dot")
+    assert d.code == "RG150" and "the unnamed digraph is not closed" in d.message
+    assert "None" not in d.message
+
+
+def test_a_huge_value_is_abbreviated_in_the_message() -> None:
+    text = 'digraph r { subgraph L { a [require_label="robot"] } subgraph R { a [length=' + (
+        "9" * 5000 + "] } }"
+    )
+    _, diags = import_dot(text, path="v.dot")
+    [d] = [d for d in diags if d.is_error]
+    assert d.code == "RG160" and len(d.message) < 200
