@@ -4,7 +4,9 @@ Every evaluation is committed to a results store (``--store``, SQLite) the momen
 and the backend is checkpointed there, so Ctrl-C (or a crash, or SIGKILL) loses nothing:
 running the same command again resumes where it stopped, without repeating an evaluation.
 The evaluator is :func:`rgdsl.exec.evaluate` with the chosen MPPI profile; ``-j N`` runs N
-evaluations at once in worker processes (each with ``cores // N`` MuJoCo threads).
+evaluations at once in worker processes (each with ``cores // N`` MuJoCo threads); a worker
+that dies is replaced and its evaluation run again (``--retries``), a hung one is stopped by
+``--eval-timeout``, and ``--async`` proposes as each evaluation finishes.
 
 GHS's ε schedule spans the run: its ``num_iterations`` (the paper's N, the total number of
 iterations) is ``-n`` unless ``--option num_iterations=N`` says otherwise, and a resumed store
@@ -212,6 +214,36 @@ def _version() -> str:
     help="Where evaluations run: an rgdsl.executors plug-in (process, ray, ...). "
     "With ray and RAY_ADDRESS set, evaluations go to that Ray cluster.",
 )
+@click.option(
+    "--threads",
+    type=click.IntRange(min=1),
+    default=None,
+    help="MuJoCo threads per evaluation (default: cores // -j locally, 1 on Ray); "
+    "-j × --threads may not exceed this machine's cores with --executor process.",
+)
+@click.option(
+    "--retries",
+    type=click.IntRange(min=0),
+    default=2,
+    show_default=True,
+    help="Run an evaluation whose worker died (killed, out of memory, segfault, lost node) "
+    "again up to this many times before recording it as failed.",
+)
+@click.option(
+    "--eval-timeout",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    metavar="SECONDS",
+    help="Record an evaluation taking longer as failed (timed out) and replace its worker "
+    "(default: no limit).",
+)
+@click.option(
+    "--async",
+    "asynchronous",
+    is_flag=True,
+    help="Propose a new design as soon as any evaluation finishes instead of waiting for "
+    "the whole batch (keeps every worker busy; see docs/search.md on reproducibility).",
+)
 def search(
     grammar: str,
     terrain: str,
@@ -228,6 +260,10 @@ def search(
     store_path: Path | None,
     checkpoint_every: int | None,
     executor: str,
+    threads: int | None,
+    retries: int,
+    eval_timeout: float | None,
+    asynchronous: bool,
 ) -> None:
     """Search GRAMMAR's designs for the best robot on --terrain.
 
@@ -236,7 +272,7 @@ def search(
     """
     from rgdsl.cli.paths import check_output
 
-    from rgdsl.search import GrammarSpace, get_backend, run_search
+    from rgdsl.search import FaultPolicy, GrammarSpace, get_backend, run_search
     from rgdsl.store import SearchMeta, Store
 
     if store_path is not None:  # before anything is built or simulated
@@ -248,10 +284,8 @@ def search(
     g = _grammar(grammar)
     space = GrammarSpace(g, max_depth=depth)
     overrides = _parse_sets(sets)
-    cores = os.cpu_count() or 1
-    evaluator = SimEvaluator(
-        terrain, profile, overrides, nthread=max(1, cores // jobs), actuator=actuator
-    )
+    nthread = _threads_per_evaluation(executor, jobs, threads)
+    evaluator = SimEvaluator(terrain, profile, overrides, nthread=nthread, actuator=actuator)
     backend = cls(space, config, seed=seed)
     meta = SearchMeta(
         grammar_name=g.name,
@@ -259,7 +293,11 @@ def search(
         grammar_text=g.source_text or "",
         terrain=terrain,
         evaluator_config=evaluator.identity(),
-        search_config={**backend.config_dict(), "max_depth": depth},
+        search_config={
+            **backend.config_dict(),
+            "max_depth": depth,
+            **({"schedule": "async"} if asynchronous else {}),
+        },
         backend=name,
         seed=seed,
         batch=jobs,
@@ -268,7 +306,7 @@ def search(
     if store_path is None:
         stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
         store_path = Path(f"search-{name}-{stamp}.sqlite")
-    pool = _executor(executor, jobs)
+    pool = _executor(executor, jobs, nthread, eval_timeout)
     try:
         store, resumed = Store.open_or_create(store_path, meta)
     except BaseException:
@@ -291,6 +329,8 @@ def search(
                 workers=jobs,
                 checkpoint_every=checkpoint_every or cls.default_checkpoint_every,
                 executor=pool,
+                faults=FaultPolicy(retries=retries, eval_timeout=eval_timeout),
+                asynchronous=asynchronous,
             )
     except KeyboardInterrupt:
         click.echo(
@@ -345,11 +385,41 @@ def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
     return out
 
 
-def _executor(kind: str, jobs: int) -> Any:
-    """The executor plug-in ``kind`` for ``jobs`` evaluations at once."""
-    from rgdsl.search.executors import get_executor
+def _cores() -> int:
+    """Cores this process may run on (its affinity: a container's or a batch job's share)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
 
-    return get_executor(kind)(jobs)
+
+def _threads_per_evaluation(executor: str, jobs: int, threads: int | None) -> int:
+    """MuJoCo threads per evaluation, such that ``jobs`` evaluations at once never need more
+    cores than the node has: locally all ``jobs`` share this machine; on Ray each task asks
+    the scheduler for its threads' CPUs, so the node it lands on has them."""
+    if executor != "process":
+        return threads or 1
+    cores = _cores()
+    if threads is None:
+        threads = max(1, cores // jobs)
+    if jobs * threads > cores:
+        raise ConfigError(
+            f"-j {jobs} evaluations of {threads} MuJoCo thread(s) each need {jobs * threads} "
+            f"cores; this machine has {cores}. Use -j {max(1, cores // threads)} (or fewer "
+            f"--threads), or --executor ray to spread the evaluations over a cluster."
+        )
+    return threads
+
+
+def _executor(kind: str, jobs: int, threads: int, eval_timeout: float | None) -> Any:
+    """The executor plug-in ``kind`` for ``jobs`` evaluations of ``threads`` cores at once.
+    With a time limit, even one job runs in a worker process: only another process can stop
+    an evaluation that hangs."""
+    from rgdsl.search.executors import ProcessPool, make_executor
+
+    if kind == "process" and jobs == 1 and eval_timeout is not None:
+        return ProcessPool(1)
+    return make_executor(kind, jobs, cpus_per_task=threads)
 
 
 class _Display:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from rgdsl.search.base import (
     Evaluator,
+    FaultPolicy,
     Outcome,
     Progress,
     Proposal,
@@ -23,6 +24,7 @@ __all__ = [
     "DesignSpace",
     "DesignState",
     "Evaluator",
+    "FaultPolicy",
     "GrammarSpace",
     "Outcome",
     "Progress",

@@ -23,11 +23,20 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import math
 import os
 import time
 from abc import ABC, abstractmethod
+from collections import deque
 from collections.abc import Callable, Mapping
-from concurrent.futures import Executor, Future, as_completed
+from concurrent.futures import (
+    FIRST_COMPLETED,
+    Executor,
+    Future,
+    ProcessPoolExecutor,
+    wait,
+)
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, ClassVar
 
@@ -35,12 +44,13 @@ import numpy as np
 
 from rgdsl.diag import ConfigError, StoreError
 from rgdsl.search.checkpoint import CheckpointError
-from rgdsl.search.executors import process_executor
+from rgdsl.search.executors import SerialExecutor, WorkerDied, process_executor
 from rgdsl.search.space import DesignSpace, DesignState
 from rgdsl.store import Checkpoint, EvaluationRecord, Store, TrainingRecord
 
 __all__ = [
     "Evaluator",
+    "FaultPolicy",
     "Outcome",
     "Progress",
     "Proposal",
@@ -154,6 +164,13 @@ class SearchBackend(ABC):
         """Live figures for the progress display (GHS: the current ε)."""
         return {}
 
+    def can_propose(self, iterations: int, in_flight: int) -> bool:
+        """Whether another proposal may go out while ``in_flight`` are unanswered, in a run
+        of ``iterations`` iterations. By default each proposal may end an iteration, so no
+        more go out than there are iterations left; a backend whose iterations take several
+        evaluations can say more."""
+        return self.iterations_done + in_flight < iterations
+
 
 def _unusable_checkpoint(path: object, next_index: int, err: CheckpointError) -> str:
     return (
@@ -204,6 +221,29 @@ def _run_one(evaluate: Evaluator, state: DesignState, seed: int) -> tuple[Outcom
     return outcome, time.perf_counter() - start, f"pid{os.getpid()}"
 
 
+@dataclass(frozen=True)
+class FaultPolicy:
+    """What the driver does when an evaluation's worker fails it.
+
+    ``retries``: how many more times an evaluation whose worker died (SIGKILL, out of
+    memory, a segfault, a lost node) is run before it is recorded as failed, ``worker died:
+    ...``. ``eval_timeout``: seconds an evaluation may take, counted from its submission
+    (the driver never has more evaluations out than ``-j``), after which it is recorded as
+    failed, ``timed out: ...``, and its worker is killed and replaced; ``None`` for no limit.
+    A timed-out evaluation is not retried: it would most likely hang again. An invalid result
+    (self-collision, an unstable simulation) is a result, never a fault.
+    """
+
+    retries: int = 2
+    eval_timeout: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.retries < 0:
+            raise ConfigError(f"retries must be >= 0, not {self.retries}")
+        if self.eval_timeout is not None and not self.eval_timeout > 0:
+            raise ConfigError(f"the evaluation time limit must be > 0 s, not {self.eval_timeout}")
+
+
 def run_search(
     backend: SearchBackend,
     space: DesignSpace,
@@ -216,13 +256,20 @@ def run_search(
     workers: int = 1,
     checkpoint_every: int = 1,
     executor: Executor | None = None,
+    faults: FaultPolicy | None = None,
+    asynchronous: bool = False,
 ) -> SearchSummary:
     """Run ``backend`` until it has done ``iterations`` iterations (see the module docstring).
 
     ``store`` must be opened for writing and describe this search (see
-    :meth:`Store.open_or_create`); its batch size must equal ``workers``. On
-    ``KeyboardInterrupt`` the finished evaluations are already committed; pending ones are
-    cancelled and the interrupt propagates, and running again with the same store resumes.
+    :meth:`Store.open_or_create`); its batch size must equal ``workers``. ``workers``
+    evaluations are kept in flight. In batch mode (the default) outcomes reach the backend
+    in proposal order once the whole batch is back; with ``asynchronous`` each outcome
+    reaches it as it arrives and a new proposal goes out at once, the arrival order being
+    recorded so that a resume replays it. ``faults`` says what a worker's death or a hung
+    evaluation does (:class:`FaultPolicy`). On ``KeyboardInterrupt`` the finished
+    evaluations are already committed; pending ones are cancelled and the interrupt
+    propagates, and running again with the same store resumes.
     """
     if iterations < 0 or workers < 1 or checkpoint_every < 1:
         raise ConfigError("iterations must be >= 0, workers and checkpoint_every >= 1")
@@ -236,35 +283,55 @@ def run_search(
             f"{store.path}: the store holds a {store.meta.backend!r} search with seed "
             f"{store.meta.seed}, not {backend.name!r} with seed {seed}"
         )
-    driver = _Driver(backend, space, evaluate, store, seed=seed, batch=workers)
-    own_executor = executor is None
-    if executor is None:
-        executor = process_executor(workers)
+    driver = _Driver(
+        backend,
+        space,
+        evaluate,
+        store,
+        seed=seed,
+        batch=workers,
+        faults=faults or FaultPolicy(),
+        asynchronous=asynchronous,
+    )
+    driver.executor = executor if executor is not None else process_executor(workers)
+    driver.own_executor = executor is None
     start = time.perf_counter()
-    batches = 0
+
+    def report() -> None:
+        if progress is not None:
+            progress(driver.progress(iterations, time.perf_counter() - start))
+
     try:
-        while backend.iterations_done < iterations:
-            proposals = driver.propose_batch(
-                max(1, min(workers, iterations - backend.iterations_done))
-            )
-            if not proposals:
-                driver.exhausted = True
-                break
-            driver.evaluate_batch(proposals, executor)
-            batches += 1
-            if batches % checkpoint_every == 0:
-                driver.checkpoint()
-            if progress is not None:
-                progress(driver.progress(iterations, time.perf_counter() - start))
-        if batches % checkpoint_every != 0:
-            driver.checkpoint()
+        driver.run(iterations, checkpoint_every, report)
     except BaseException:
-        if own_executor:
-            executor.shutdown(wait=False, cancel_futures=True)
+        if driver.own_executor:
+            driver.executor.shutdown(wait=False, cancel_futures=True)
         raise
-    if own_executor:
-        executor.shutdown()
+    if driver.own_executor:
+        driver.executor.shutdown()
     return driver.summary()
+
+
+#: asynchronous checkpoints come at least this many batches' worth of outcomes apart
+ASYNC_MIN_CHECKPOINT = 10
+
+
+@dataclass
+class _Pending:
+    """A proposal the backend has not been told the outcome of yet."""
+
+    index: int
+    prop: Proposal
+    seed: int
+    outcome: Outcome | None = None
+    future: Future | None = None
+    executor: Executor | None = None
+    deadline: float = math.inf
+    attempts: int = 0
+    record: bool = True  # whether the outcome still has to be stored
+    wall: float = 0.0
+    worker: str = ""
+    reused_from: int | None = None
 
 
 class _Driver:
@@ -279,9 +346,17 @@ class _Driver:
         *,
         seed: int,
         batch: int,
+        faults: FaultPolicy | None = None,
+        asynchronous: bool = False,
     ) -> None:
         self.backend, self.space, self.evaluate, self.store = backend, space, evaluate, store
         self.seed, self.batch = seed, batch
+        self.faults = faults or FaultPolicy()
+        self.asynchronous = asynchronous
+        self.executor: Executor = SerialExecutor()
+        self.own_executor = False
+        self.pending: dict[int, _Pending] = {}  # proposed, outcome not yet observed
+        self.running: dict[Future, _Pending] = {}  # out on the executor
         self.next_index = 0
         self.simulated = 0
         self.exhausted = False
@@ -302,50 +377,86 @@ class _Driver:
             if rec.eval_index < self.next_index:
                 self._note_best(rec.reward, rec.rule_indices)
         self.recorded = {r.eval_index: r for r in store.iter_evaluations(start=self.next_index)}
+        self.observed = self.next_index  # outcomes given to the backend (none is in flight
+        # at a checkpoint, so that is every evaluation before it)
+        self.replay = self._replay_order(asynchronous)
+
+    def _replay_order(self, asynchronous: bool) -> deque[int]:
+        """Asynchronously, the stored outcomes after the checkpoint in the order the backend
+        saw them; a resume gives them back in that order, so it continues the same search."""
+        ordered = [r for r in self.recorded.values() if "order" in r.info]
+        if (asynchronous and len(ordered) != len(self.recorded)) or (ordered and not asynchronous):
+            mode = "asynchronous" if not asynchronous else "batch"
+            other = "batch" if not asynchronous else "asynchronous"
+            raise StoreError(
+                f"{self.store.path}: the search was run in {mode} mode; resume it in {mode} "
+                f"mode, not {other} (the mode changes the order the backend learns in)"
+            )
+        return deque(r.eval_index for r in sorted(ordered, key=lambda r: r.info["order"]))
 
     def _note_best(self, reward: float | None, rules: tuple[int, ...]) -> None:
         if reward is not None and (self.best is None or reward > self.best[0]):
             self.best = (reward, tuple(rules))
 
-    def propose_batch(self, n: int) -> list[Proposal]:
-        out = []
-        for _ in range(n):
-            p = self.backend.propose()
-            if p is None:
-                break
-            out.append(p)
-        return out
+    # -- the event loop --------------------------------------------------------------------
 
-    def evaluate_batch(self, proposals: list[Proposal], executor: Executor) -> None:
-        outcomes: dict[int, Outcome] = {}
-        futures: dict[Future, tuple[int, Proposal, int]] = {}
-        for k, prop in enumerate(proposals):
-            index = self.next_index + k
-            seed = eval_seed(self.seed, index)
-            outcome = self._from_store(index, prop, seed)
-            if outcome is not None:
-                outcomes[index] = outcome
-                continue
-            fut = executor.submit(_run_one, self.evaluate, prop.state, seed)
-            futures[fut] = (index, prop, seed)
-        for fut in as_completed(futures):  # commit each the moment it finishes
-            index, prop, seed = futures[fut]
-            outcome, wall, worker = fut.result()
-            self.simulated += 1
-            self._record(index, prop, seed, outcome, wall=wall, worker=worker)
-            outcomes[index] = outcome
-        for k, prop in enumerate(proposals):
-            index = self.next_index + k
-            self._note_best(outcomes[index].reward, prop.state.rules)
-            training = self.backend.observe(prop, outcomes[index])
-            if training is not None:
-                self.store.add_training(training)
-        self.next_index += len(proposals)
+    def run(self, iterations: int, checkpoint_every: int, report: Callable[[], None]) -> None:
+        """Keep ``batch`` evaluations out until ``iterations`` are done (module docstring).
 
-    def _from_store(self, index: int, prop: Proposal, seed: int) -> Outcome | None:
-        """The stored outcome for evaluation ``index`` (replay) or an identical earlier one."""
+        A checkpoint is only taken with nothing in flight (it is the state *before*
+        evaluation ``next_index``): after every ``checkpoint_every`` batches, or, in
+        asynchronous mode, once ``max(checkpoint_every, ASYNC_MIN_CHECKPOINT) * batch``
+        outcomes have arrived, when the driver stops proposing until the evaluations out have
+        come back. Such a drain idles about half an evaluation per worker, so it costs about
+        ``batch / (2 C + batch)`` of the workers' time for checkpoints every ``C`` outcomes
+        (5 % at the floor of 10 batches); a resume replays at most ``C`` outcomes.
+        """
+        since = 0  # batches (or outcomes, asynchronously) since the last checkpoint
+        draining = False
+        due = (
+            max(checkpoint_every, ASYNC_MIN_CHECKPOINT) * self.batch
+            if self.asynchronous
+            else checkpoint_every
+        )
+        while True:
+            may_propose = not draining and (self.asynchronous or not self.pending)
+            while may_propose and not self.exhausted and len(self.pending) < self.batch:
+                if not self.backend.can_propose(iterations, len(self.pending)):
+                    break
+                prop = self.backend.propose()
+                if prop is None:
+                    self.exhausted = True
+                    break
+                self._start(prop)
+            if not self.pending:
+                if since:
+                    self.checkpoint()
+                    since = 0
+                if draining:
+                    draining = False
+                    continue
+                return
+            if self.asynchronous:
+                self._observe(self._next_outcome())
+                since += 1
+            else:
+                self._finish_batch()
+                since += 1
+            if since >= due:
+                if self.pending:
+                    draining = True
+                else:
+                    self.checkpoint()
+                    since = 0
+            report()
+
+    def _start(self, prop: Proposal) -> None:
+        index = self.next_index
+        self.next_index += 1
+        p = _Pending(index, prop, eval_seed(self.seed, index))
+        self.pending[index] = p
         rec = self.recorded.pop(index, None)
-        if rec is not None:
+        if rec is not None:  # replay: this evaluation finished before
             if rec.design_hash != prop.state.key:
                 raise StoreError(
                     f"{self.store.path}: replay diverged at evaluation {index}: the store has "
@@ -353,15 +464,162 @@ class _Driver:
                     f"{list(prop.state.rules)}. The store was written by a different version "
                     f"or configuration; start a new --store."
                 )
-            return Outcome(rec.reward, rec.reason)
-        cached = self.store.find_cached(prop.state.key, seed)
-        if cached is None:
-            return None
-        outcome = Outcome(cached.reward, cached.reason)
+            p.outcome, p.record = Outcome(rec.reward, rec.reason), False
+        elif not self.replay:
+            self._launch(p)
+        # else: it never finished; it is launched once the recorded outcomes are replayed
+
+    def _launch(self, p: _Pending) -> None:
+        cached = self.store.find_cached(p.prop.state.key, p.seed)
+        if cached is not None:  # the same design with the same seed: reuse its result
+            p.outcome = Outcome(cached.reward, cached.reason)
+            p.worker, p.reused_from = "store", cached.eval_index
+            if not self.asynchronous:
+                self._store(p)
+            return
+        self._submit(p)
+
+    def _submit(self, p: _Pending) -> None:
+        p.executor = self.executor
+        p.future = self.executor.submit(_run_one, self.evaluate, p.prop.state, p.seed)
+        timeout = self.faults.eval_timeout
+        # counted from the task's start where the executor says when that is (a new worker's
+        # start-up is not the evaluation's time), else from now
+        clocked = timeout is not None and not hasattr(self.executor, "started")
+        p.deadline = time.monotonic() + timeout if clocked else math.inf
+        self.running[p.future] = p
+
+    def _finish_batch(self) -> None:
+        """Wait for the whole batch, then give the backend its outcomes in proposal order."""
+        while self.running:
+            self._settle_some()
+        for index in sorted(self.pending):
+            self._observe(self.pending[index])
+
+    def _next_outcome(self) -> _Pending:
+        """The next outcome for the backend: the recorded order while replaying, then
+        whichever evaluation finishes first (its position is recorded)."""
+        if self.replay:
+            index = self.replay.popleft()
+            p = self.pending.get(index)
+            if p is None or p.outcome is None:
+                raise StoreError(
+                    f"{self.store.path}: replay diverged: evaluation {index} came back "
+                    f"{self.observed - self.next_index + len(self.pending)}th after the "
+                    f"checkpoint, but the backend has not proposed it. The store was written by "
+                    f"a different version or configuration; start a new --store."
+                )
+            if not self.replay:  # replayed: what never finished runs now
+                for q in sorted(self.pending.values(), key=lambda q: q.index):
+                    if q.outcome is None and q.future is None:
+                        self._launch(q)
+            return p
+        while True:
+            ready = [q for q in self.pending.values() if q.outcome is not None]
+            if ready:
+                return min(ready, key=lambda q: q.index)
+            self._settle_some()
+
+    def _settle_some(self) -> None:
+        """Wait for at least one running evaluation to finish, fail or run out of time."""
+        limit = self.faults.eval_timeout
+        unstarted = False
+        if limit is not None:
+            for fut, p in self.running.items():
+                started = getattr(p.executor, "started", None)
+                if p.deadline == math.inf and started is not None:
+                    at = started(fut)
+                    if at is None:
+                        unstarted = True
+                    else:
+                        p.deadline = at + limit
+        deadline = min(p.deadline for p in self.running.values())
+        timeout = None if deadline == math.inf else max(0.0, deadline - time.monotonic())
+        if unstarted:  # look again soon for the moment it starts
+            timeout = 0.2 if timeout is None else min(timeout, 0.2)
+        done, _ = wait(list(self.running), timeout=timeout, return_when=FIRST_COMPLETED)
+        for fut in sorted(done, key=lambda f: self.running[f].index):
+            self._settle(self.running.pop(fut), fut)
+        now = time.monotonic()
+        for fut, p in list(self.running.items()):
+            if p.deadline <= now:
+                del self.running[fut]
+                abort = getattr(p.executor, "abort", None)
+                if abort is not None:
+                    abort(fut)  # kills the worker; a new one takes its place
+                else:
+                    fut.cancel()
+                log.warning("evaluation %d timed out after %g s", p.index, limit)
+                self._finished(
+                    p, Outcome(None, f"timed out: no result within {limit:g} s"), worker="timeout"
+                )
+
+    def _settle(self, p: _Pending, fut: Future) -> None:
+        try:
+            outcome, wall, worker = fut.result()
+        except (WorkerDied, BrokenProcessPool) as err:
+            if isinstance(err, BrokenProcessPool) and p.executor is self.executor:
+                self._rebuild_pool()
+            p.attempts += 1
+            text = str(err) or type(err).__name__
+            if p.attempts <= self.faults.retries:
+                log.warning(
+                    "evaluation %d: worker died (%s); running it again (%d of %d)",
+                    p.index,
+                    text,
+                    p.attempts,
+                    self.faults.retries,
+                )
+                self._submit(p)
+                return
+            reason = f"worker died: {text} ({p.attempts} attempts)"
+            self._finished(p, Outcome(None, reason), worker="lost")
+            return
+        self.simulated += 1
+        self._finished(p, outcome, wall=wall, worker=worker)
+
+    def _rebuild_pool(self) -> None:
+        """A ProcessPoolExecutor breaks for good when one of its workers dies: replace it
+        (every evaluation it had out comes back BrokenProcessPool and runs again)."""
+        old = self.executor
+        workers = getattr(old, "_max_workers", self.batch)
+        old.shutdown(wait=False, cancel_futures=True)
+        self.executor = ProcessPoolExecutor(max_workers=workers)
+        self.own_executor = True
+        log.warning("the process pool broke (a worker died); started a new one")
+
+    def _finished(self, p: _Pending, outcome: Outcome, *, wall: float = 0.0, worker: str) -> None:
+        p.outcome, p.wall, p.worker = outcome, wall, worker
+        if not self.asynchronous:
+            self._store(p)  # committed the moment it finishes
+
+    def _store(self, p: _Pending) -> None:
+        assert p.outcome is not None
+        order = {"order": self.observed} if self.asynchronous else {}
         self._record(
-            index, prop, seed, outcome, wall=0.0, worker="store", reused_from=cached.eval_index
+            p.index,
+            p.prop,
+            p.seed,
+            p.outcome,
+            wall=p.wall,
+            worker=p.worker,
+            reused_from=p.reused_from,
+            extra=order,
         )
-        return outcome
+        p.record = False
+
+    def _observe(self, p: _Pending) -> None:
+        """Give the backend ``p``'s outcome (asynchronously: store it first, with its place
+        in the order the backend saw outcomes, which a resume replays)."""
+        assert p.outcome is not None
+        if p.record:
+            self._store(p)
+        del self.pending[p.index]
+        self.observed += 1
+        self._note_best(p.outcome.reward, p.prop.state.rules)
+        training = self.backend.observe(p.prop, p.outcome)
+        if training is not None:
+            self.store.add_training(training)
 
     def _record(
         self,
@@ -373,6 +631,7 @@ class _Driver:
         wall: float,
         worker: str,
         reused_from: int | None = None,
+        extra: dict[str, Any] | None = None,
     ) -> None:
         names = self.space.rule_names
         self.store.add_evaluation(
@@ -388,7 +647,10 @@ class _Driver:
                 wall_time=wall,
                 worker=worker,
                 reused_from=reused_from,
-                info={k: v for k, v in prop.info.items() if not k.startswith("_")},
+                info={
+                    **{k: v for k, v in prop.info.items() if not k.startswith("_")},
+                    **(extra or {}),
+                },
             )
         )
 

@@ -15,6 +15,7 @@ every interface whatever the node address; the cluster's own traffic stays on lo
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
@@ -86,7 +87,9 @@ class LocalCluster:
         return self
 
     def start_worker(self) -> None:
-        """(Re)start the worker node, e.g. after :meth:`kill_worker`."""
+        """(Re)start the worker node, e.g. after :meth:`kill_worker` (once the head has seen
+        the old one die, so that exactly two nodes are live again)."""
+        self.wait_for_nodes(1, timeout=180)
         self._ray_start(
             "worker",
             [
@@ -118,6 +121,11 @@ class LocalCluster:
         return {**os.environ, "RAY_ADDRESS": self.address}
 
     def alive_nodes(self) -> int:
+        """Live nodes, as the head sees them (from this process's Ray connection if any)."""
+        import ray
+
+        if ray.is_initialized():
+            return sum(1 for n in ray.nodes() if n["Alive"])
         out = subprocess.run(
             [_RAY, "status", f"--address={self.address}"],
             capture_output=True,
@@ -131,11 +139,14 @@ class LocalCluster:
         deadline = time.monotonic() + timeout
         while self.alive_nodes() != n:
             if time.monotonic() > deadline:
-                raise RuntimeError(f"the Ray cluster did not reach {n} live nodes")
+                raise RuntimeError(
+                    f"the Ray cluster did not reach {n} live nodes (it has {self.alive_nodes()})"
+                )
             time.sleep(0.5)
 
     def kill_worker(self) -> None:
-        """Lose the worker node: SIGKILL every process it runs (raylet, agents, workers)."""
+        """Lose the worker node: SIGKILL every process it runs (raylet, agents, workers).
+        Returns at once; the head takes a while to declare the node dead."""
         _kill_group(self.groups.pop("worker", 0))
 
     def stop(self) -> None:
@@ -145,11 +156,36 @@ class LocalCluster:
 
 
 def _kill_group(pgid: int) -> None:
+    """SIGKILL process group ``pgid`` and every descendant of its members, until none is
+    left: Ray's task workers are children of the raylet but make process groups of their own
+    (and a worker whose raylet is gone could still return its task's result)."""
     if pgid <= 0:
         return
-    for sig in (signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(pgid, sig)
-        except ProcessLookupError:
+    for _ in range(50):
+        doomed = _tree(pgid)
+        if not doomed:
             return
-        time.sleep(0.5)
+        for pid in doomed:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+        time.sleep(0.1)
+
+
+def _tree(pgid: int) -> set[int]:
+    """Live members of group ``pgid`` and their descendants (from /proc)."""
+    procs: dict[int, tuple[int, int, str]] = {}
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        procs[int(entry.name)] = (int(fields[1]), int(fields[2]), fields[0])  # ppid, pgrp, state
+    found = {pid for pid, (_, group, state) in procs.items() if group == pgid and state != "Z"}
+    grew = True
+    while grew:
+        kids = {pid for pid, (ppid, _, state) in procs.items() if ppid in found and state != "Z"}
+        grew = not kids <= found
+        found |= kids
+    return found

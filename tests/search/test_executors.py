@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
 import pytest
 from click.testing import CliRunner
 from rgdsl.cli.main import main
 
 from rgdsl.diag import PluginError
 from rgdsl.search import get_backend, run_search
-from rgdsl.search.executors import SerialExecutor, available_executors, get_executor
+from rgdsl.search.executors import (
+    ProcessPool,
+    SerialExecutor,
+    available_executors,
+    get_executor,
+)
 from rgdsl.search.toy import toy_reward
 
 
@@ -31,7 +34,7 @@ def test_one_process_job_runs_in_the_calling_process() -> None:
     with get_executor("process")(1) as pool:
         assert isinstance(pool, SerialExecutor)
     with get_executor("process")(2) as pool:
-        assert isinstance(pool, ProcessPoolExecutor)
+        assert isinstance(pool, ProcessPool)
 
 
 def test_an_unknown_executor_is_refused_with_the_installed_ones() -> None:
