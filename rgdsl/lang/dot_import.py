@@ -76,10 +76,12 @@ RG165   error     a label clashes with another symbol (``link``/``joint``, or an
                   label that is also a node label)
 RG166   warning   an edge ``id`` in ``L`` (or ``R``) has no partner on the other side
 RG167   error     subgraph ``L`` is empty (the rule would match nothing)
-RG168   error     the grammar is too large: the file's edge statements make more than
-                  ``MAX_DOT_EDGES`` edges, or the imported grammar prints to more
-                  ``.rg`` than a ``.rg`` file may hold (2 MiB)
-RG169   error     subgraphs nested more than ``MAX_DOT_DEPTH`` deep
+RG168   error     a limit of the importer is exceeded: subgraphs nested more than
+                  ``MAX_DOT_DEPTH`` deep, edge statements that make more than
+                  ``MAX_DOT_EDGES`` edges, or a grammar that prints to more ``.rg``
+                  than a ``.rg`` file may hold (2 MiB)
+RG169   error     a label, rule name or edge id that cannot be written in ``.rg``
+                  (not an identifier ``[A-Za-z_][A-Za-z0-9_]*``, or a keyword)
 ======  ========  =================================================================
 
 A file is read like a ``.rg`` file (RG118 unreadable, RG110 not UTF-8, RG111 larger than
@@ -101,6 +103,7 @@ from rgdsl.lang.dot_build import JOINT_SYMBOL, LINK_SYMBOL, Builder
 from rgdsl.lang.dot_lex import diag, lex, quoted
 from rgdsl.lang.dot_parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, decode_source
+from rgdsl.lang.unparse import KEYWORDS
 
 __all__ = [
     "DEFAULT_MAX_STEPS",
@@ -138,6 +141,30 @@ def read_dot(path: str | Path) -> tuple[str | None, list[Diagnostic]]:
     return decode_dot(data, str(p))
 
 
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def _unwritable_names(
+    builder: Builder, rules: list[Rule], rule_spans: dict[str, Span]
+) -> list[tuple[str, str, Span | None]]:
+    """(what, name, where) of every name the ``.rg`` printer could not write (RG169)."""
+    bad: list[tuple[str, str, Span | None]] = []
+
+    def check(what: str, name: str, span: Span | None) -> None:
+        if not _IDENT.match(name) or (name in KEYWORDS and name not in (LINK_SYMBOL, JOINT_SYMBOL)):
+            bad.append((what, name, span))
+
+    for kind, labels in (("node", builder.node_symbols), ("edge", builder.edge_symbols)):
+        for label, span in labels.items():
+            check(f"{kind} label", label, span)
+    for rule in rules:
+        check("rule name", rule.name, rule_spans.get(rule.name, rule.span))
+        for e in (*rule.lhs_edges, *rule.rhs_edges):
+            if e.name is not None:
+                check("edge id", e.name, e.span)
+    return bad
+
+
 def printed_size_error(source: str, path: str) -> Diagnostic | None:
     """RG168 when the ``.rg`` printed from the DOT file at ``path`` exceeds the ``.rg`` limit."""
     size = len(source.encode("utf-8"))
@@ -160,6 +187,13 @@ def _start_symbol(rules: list[Rule]) -> str | None:
         if len(r.lhs_nodes) == 1 and not r.lhs_edges and r.lhs_nodes[0].symbol:
             return r.lhs_nodes[0].symbol
     return required[0] if required else None
+
+
+def _default_name_of(name: str) -> str:
+    """A ``.rg`` identifier close to ``name`` (for the hint of RG169)."""
+    cleaned = re.sub(r"[^A-Za-z0-9_]", "_", name) or "name"
+    cleaned = cleaned if re.match(r"[A-Za-z_]", cleaned) else f"n_{cleaned}"
+    return f"{cleaned}_" if cleaned in KEYWORDS else cleaned
 
 
 def _default_name(path: str) -> str:
@@ -236,6 +270,19 @@ def import_dot(
             "rename the label in every rule that uses it",
         )
     if clashes:
+        return None, diags
+    unwritable = _unwritable_names(builder, rules, seen)
+    if name is not None and (not _IDENT.match(name) or name in KEYWORDS):
+        unwritable.append(("the grammar name given", name, Span(path, 1, 1)))
+    for what, bad_name, span in unwritable:
+        builder.error(
+            "RG169",
+            f"{what} {quoted(bad_name)} cannot be written in .rg: a name there is letters, "
+            "digits and '_', not starting with a digit, and not a keyword",
+            span,
+            f"rename it (e.g. {quoted(_default_name_of(bad_name))}) in every rule that uses it",
+        )
+    if unwritable:
         return None, diags
     if start is None:
         start = _start_symbol(rules)

@@ -18,7 +18,7 @@ from rgdsl.lang.dot_values import EDGE_ATTRS, NODE_ATTRS, BadValue
 __all__ = ["MAX_DOT_DEPTH", "MAX_DOT_EDGES", "Attr", "Digraph", "Edge", "Node", "Parser"]
 
 #: Deepest nesting of subgraphs (``subgraph { ... }`` or bare ``{ ... }``) in a digraph
-#: (RG169). RoboGrammar's files nest two deep (``digraph { subgraph L { } }``); the bound keeps
+#: (RG168). RoboGrammar's files nest two deep (``digraph { subgraph L { } }``); the bound keeps
 #: the recursive-descent parser far from Python's recursion limit.
 MAX_DOT_DEPTH = 64
 #: Most edges a DOT file may make after expanding ``{a b} -> {c d}`` statements (RG168): a
@@ -235,7 +235,7 @@ class Parser:
         if len(self.scopes) > MAX_DOT_DEPTH:
             self.diags.append(
                 diag(
-                    "RG169",
+                    "RG168",
                     f"subgraphs are nested more than {MAX_DOT_DEPTH} deep; the rest of this "
                     "digraph is skipped",
                     self.span(self.tok),

@@ -57,17 +57,17 @@ def test_text_over_the_size_limit_is_refused_in_process_too() -> None:
 
 
 @pytest.mark.parametrize("depth", [MAX_DOT_DEPTH + 1, 5_000])
-def test_deep_subgraph_nesting_is_rg169_not_a_recursion_error(depth: int) -> None:
+def test_deep_subgraph_nesting_is_rg168_not_a_recursion_error(depth: int) -> None:
     g, diags = import_dot(nested(depth), path="deep.dot")
     assert g is None
     [d] = [d for d in diags if d.is_error]
-    assert d.code == "RG169" and str(MAX_DOT_DEPTH) in d.message
+    assert d.code == "RG168" and str(MAX_DOT_DEPTH) in d.message
     assert d.span.line == 1 and d.span.column > 1
 
 
 def test_nesting_at_the_limit_is_not_refused_for_depth() -> None:
     _, diags = import_dot(nested(MAX_DOT_DEPTH - 2), path="ok.dot")
-    assert "RG169" not in [d.code for d in diags]
+    assert "RG168" not in [d.code for d in diags]
 
 
 def test_deep_nesting_through_the_cli_is_a_located_error(tmp_path) -> None:
@@ -75,7 +75,7 @@ def test_deep_nesting_through_the_cli_is_a_located_error(tmp_path) -> None:
     path.write_text(nested(20_000))
     result = run_cli(str(path))
     assert result.exit_code == 1
-    assert "deep.dot:1:" in result.stderr and "error[RG169]" in result.stderr
+    assert "deep.dot:1:" in result.stderr and "error[RG168]" in result.stderr
     assert "Traceback" not in result.output
 
 
@@ -134,3 +134,26 @@ def test_a_huge_value_is_abbreviated_in_the_message() -> None:
     _, diags = import_dot(text, path="v.dot")
     [d] = [d for d in diags if d.is_error]
     assert d.code == "RG160" and len(d.message) < 200
+
+
+@pytest.mark.parametrize(
+    ("piece", "what"),
+    [
+        ('b [label="rule"]', "node label 'rule'"),
+        ('b [label="a b"]', "node label 'a b'"),
+        ('b [label="x"] a -> b [label="\x00j"]', "edge label"),
+    ],
+)
+def test_a_name_rg_cannot_hold_is_rg169_at_the_label(piece: str, what: str) -> None:
+    """These imported, then failed to print ("cannot print ... as .rg", with no location)."""
+    text = RULE.replace('a [label="b"]', f'a [label="b"] {piece} a -> b')
+    g, diags = import_dot(text, path="n.dot")
+    errors = [d for d in diags if d.is_error]
+    assert g is None and errors and {d.code for d in errors} == {"RG169"}
+    assert any(what in d.message for d in errors)
+    assert all(d.span is not None and d.span.path == "n.dot" for d in errors)
+
+
+def test_a_grammar_name_rg_cannot_hold_is_rg169() -> None:
+    g, diags = import_dot(RULE, path="n.dot", name="my grammar")
+    assert g is None and [d.code for d in diags if d.is_error] == ["RG169"]
