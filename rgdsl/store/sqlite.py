@@ -394,17 +394,16 @@ class Store:
             yield _record(self.path, row)
 
     def count_evaluations(self) -> int:
-        return next(self._rows("SELECT COUNT(*) FROM evaluations"))[0]
+        return self._one("SELECT COUNT(*) FROM evaluations")[0]
 
     def find_cached(self, design_hash: str, eval_seed: int) -> EvaluationRecord | None:
         """An earlier evaluation of the same design with the same seed (this store's terrain
         and evaluator config are fixed), if any."""
-        rows = self._rows(
+        row = self._one(
             f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE design_hash = ? AND eval_seed = ? "
             "ORDER BY eval_index LIMIT 1",
             (design_hash, eval_seed),
         )
-        row = next(rows, None)
         return None if row is None else _record(self.path, row)
 
     # -- checkpoints and training -------------------------------------------------------
@@ -424,11 +423,10 @@ class Store:
 
     def last_checkpoint(self) -> Checkpoint | None:
         """The newest checkpoint row, its columns checked (the blob is the backend's to check)."""
-        rows = self._rows(
+        row = self._one(
             "SELECT next_index, iterations_done, backend, state, created FROM checkpoints "
             "ORDER BY next_index DESC LIMIT 1"
         )
-        row = next(rows, None)
         if row is None:
             return None
         try:
@@ -474,7 +472,17 @@ class Store:
     def _rows(self, sql: str, params: tuple[Any, ...] = ()) -> Iterator[tuple[Any, ...]]:
         """The rows of a query, SQLite's errors (a corrupt page met mid-read) as StoreError."""
         try:
-            yield from self._conn.execute(sql, params)
+            # not `yield from`: closing this generator late (after the store) must not close
+            # the cursor of a closed connection
+            for row in self._conn.execute(sql, params):  # noqa: UP028
+                yield row
+        except _READ_ERRORS as err:
+            raise _wrap(self.path, err) from err
+
+    def _one(self, sql: str, params: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
+        """The first row of a query (or None), errors as in :meth:`_rows`."""
+        try:
+            return self._conn.execute(sql, params).fetchone()
         except _READ_ERRORS as err:
             raise _wrap(self.path, err) from err
 

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import gc
 import sqlite3
+import sys
 from pathlib import Path
 
 import pytest
@@ -148,3 +150,19 @@ def test_a_blank_file_is_recreated_whatever_its_name(tmp_path: Path, name: str) 
     store, resumed = Store.open_or_create(path, _meta())
     with store:
         assert not resumed and store.meta.backend == "mcts"
+
+
+def test_an_iteration_left_half_read_outlives_its_store_quietly(tmp_path: Path) -> None:
+    with Store.create(tmp_path / "r.sqlite", _meta()) as store:
+        store.add_evaluation(_rec(0))
+        store.add_evaluation(_rec(1))
+        rows = store.iter_evaluations()
+        next(rows)
+    unraisable: list[object] = []
+    hook, sys.unraisablehook = sys.unraisablehook, unraisable.append
+    try:
+        del rows
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+    assert unraisable == []  # no "Exception ignored in <generator ...>" on stderr
