@@ -90,17 +90,28 @@ class MCTSSearch(SearchBackend):
         self.leaf_actions: list[int] = []
         self.leaf_serial = 0
         self.tries = 0
+        #: virtual losses of the proposals out: node key -> action -> count (empty whenever
+        #: nothing is in flight, so never part of a checkpoint)
+        self.virtual: dict[str, dict[int, int]] = {}
 
     # -- policy -------------------------------------------------------------------------
 
-    def uct_score(self, node: TreeNode, action: int) -> float:
+    def uct_score(
+        self, node: TreeNode, action: int, virtual: dict[int, int] | None = None
+    ) -> float:
+        """The module's score, with ``virtual`` losses: playouts through this action still
+        out on workers count as visits that scored nothing yet, so N designs proposed before
+        any comes back spread over the actions instead of all taking the best one. An action
+        with only virtual visits ranks below every other (it is being tried already)."""
         n_sa = node.action_visits.get(action, 0)
+        v_sa = virtual.get(action, 0) if virtual else 0
         if n_sa == 0:
-            return math.inf
+            return -math.inf if v_sa else math.inf
         k = self.config.amaf_threshold
-        beta = math.sqrt(k / (3 * node.visit_count + k))
+        n_s = node.visit_count + (sum(virtual.values()) if virtual else 0)
+        beta = math.sqrt(k / (3 * n_s + k))
         q = (1 - beta) * node.action_maxes[action] + beta * node.amaf_maxes.get(action, -math.inf)
-        return q + math.sqrt(2 * math.log(node.visit_count) / n_sa)
+        return q + math.sqrt(2 * math.log(n_s) / (n_sa + v_sa))
 
     def select_action(self, state: DesignState) -> tuple[int, DesignState] | None:
         """The action to take at ``state`` and the state it leads to, or None if none is left."""
@@ -118,7 +129,8 @@ class MCTSSearch(SearchBackend):
             return None
         node = self.nodes.get(state.key)
         if node is not None:
-            action = max(actions, key=lambda a: self.uct_score(node, a))
+            virtual = self.virtual.get(state.key)
+            action = max(actions, key=lambda a: self.uct_score(node, a, virtual))
         else:
             action = actions[int(self.rng.integers(len(actions)))]
         nxt = nexts.get(action)
@@ -164,16 +176,30 @@ class MCTSSearch(SearchBackend):
                 actions.append(choice[0])
                 states.append(choice[1])
             if self.space.is_complete(states[-1]):
+                losses = [
+                    (s.key, a) for s, a in zip(states, actions, strict=False) if s.key in self.nodes
+                ]
+                for key, a in losses:
+                    counts = self.virtual.setdefault(key, {})
+                    counts[a] = counts.get(a, 0) + 1
                 info = {
                     "_keys": [s.key for s in states],
                     "_actions": actions,
                     "_leaf": self.leaf_serial,
+                    "_virtual": losses,
                 }
                 return Proposal(states[-1], self.iterations_done, info)
             if not self._fail():
                 return None
 
     def observe(self, proposal: Proposal, outcome: Outcome) -> None:
+        for key, a in proposal.info.get("_virtual", ()):
+            counts = self.virtual[key]
+            counts[a] -= 1
+            if not counts[a]:
+                del counts[a]
+                if not counts:
+                    del self.virtual[key]
         if proposal.iteration != self.iterations_done:
             return  # a batch-mate of an iteration that has already ended
         if not outcome.valid:

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 from faulty import FaultyEvaluator, attempt_pids, attempts
 
-from rgdsl.search import FaultPolicy, get_backend, run_search
+from rgdsl.search import FaultPolicy, Outcome, get_backend, run_search
 from rgdsl.search.base import eval_seed
 from rgdsl.search.executors import ProcessPool, SerialExecutor
 from rgdsl.search.toy import toy_reward
@@ -298,3 +298,42 @@ def test_the_pool_s_workers_exit_when_its_driver_is_killed(tmp_path) -> None:
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     _wait_for(lambda: not any(_alive(p) for p in pids), "the workers to exit", 30)
+
+
+# -- the command line -----------------------------------------------------------------------
+
+
+def _cli(*args: str):
+    from click.testing import CliRunner
+    from rgdsl.cli.main import main
+
+    return CliRunner().invoke(main, list(args))
+
+
+def test_more_evaluation_threads_than_cores_is_refused_with_the_fix(tmp_path: Path) -> None:
+    store = tmp_path / "s.sqlite"
+    result = _cli("search", "standard", "-n", "1", "--threads", "100000", "--store", str(store))
+    assert result.exit_code != 0
+    assert "need 100000 cores; this machine has" in result.output
+    assert "--executor ray" in result.output and "Traceback" not in result.output
+    assert not store.exists()
+
+
+def test_an_async_search_records_its_mode_and_resumes_only_in_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(
+        "rgdsl.cli.cmd_search.SimEvaluator.__call__",
+        lambda self, state, seed: Outcome(len(state.rules) / 10.0, ""),
+    )
+    store = str(tmp_path / "s.sqlite")
+    base = ["search", "standard", "--algo", "random", "--store", store, "--profile", "tiny"]
+    first = _cli(*base, "-n", "2", "--async", "--retries", "1")
+    assert first.exit_code == 0, first.output
+    with Store.open(store) as s:
+        assert s.meta.search_config["schedule"] == "async"
+        assert all("order" in r.info for r in s.iter_evaluations())
+    again = _cli(*base, "-n", "3")
+    assert again.exit_code != 0 and "schedule" in again.output
+    assert "Traceback" not in again.output
+    assert _cli(*base, "-n", "3", "--async").exit_code == 0
