@@ -1,21 +1,23 @@
 """Checkpoints: the data-only JSON format against the pickle it replaced (time and size).
 
-Run: ``.venv/bin/python benchmarks/bench_checkpoint.py [--nodes 1000 10000]``. Grows real MCTS
-trees on the toy grammar (one node per iteration, as on a real grammar) to each size, then
-times ``checkpoint()`` and ``restore()`` (the data format, validated) against pickling the
-same state the way rgdsl did before (``pickle.dumps`` / ``pickle.loads`` of the node objects),
-best of three; then the same for GHS's value network and Adam state after a few iterations.
+Run: ``.venv/bin/python benchmarks/bench_checkpoint.py [--nodes 1000 10000]``. For MCTS trees
+of each size (synthetic: random statistics, 5 tried actions and 10 AMAF entries per node, which
+is what the cost depends on) times ``checkpoint()`` and ``restore()`` (the data format,
+validated) against pickling the same state the way rgdsl did before (``pickle.dumps`` /
+``pickle.loads`` of the node objects), best of three; then the same for GHS's value network and
+Adam state after a few iterations on the toy grammar.
 """
 
 from __future__ import annotations
 
 import argparse
 import pickle
+import random
 import time
 from collections.abc import Callable
 from typing import Any
 
-from rgdsl.search.mcts import MCTSConfig, MCTSSearch
+from rgdsl.search.mcts import MCTSConfig, MCTSSearch, TreeNode, _bump
 from rgdsl.search.toy import ToySpace, toy_reward
 
 
@@ -28,13 +30,17 @@ def best_of(fn: Callable[[], Any], n: int = 3) -> tuple[float, Any]:
     return min(times), out
 
 
-def grown_mcts(space: ToySpace, nodes: int) -> MCTSSearch:
+def synthetic_mcts(space: ToySpace, nodes: int) -> MCTSSearch:
     search = MCTSSearch(space, MCTSConfig(max_tries=20), seed=0)
-    while len(search.nodes) < nodes:
-        p = search.propose()
-        if p is None:
-            break
-        search.observe(p, toy_reward(p.state))
+    rng = random.Random(0)
+    for _ in range(nodes):
+        node = TreeNode(visit_count=rng.randint(1, 50), result_sum=rng.random() * 20)
+        node.result_max = rng.random()
+        for a in range(5):
+            _bump(node.action_visits, node.action_sums, node.action_maxes, a, rng.random())
+        for a in range(10):
+            _bump(node.amaf_visits, node.amaf_sums, node.amaf_maxes, a % 5, rng.random())
+        search.nodes[f"{rng.getrandbits(256):064x}"] = node  # keys like real design hashes
     return search
 
 
@@ -52,7 +58,7 @@ def row(what: str, save_old: float, load_old: float, size_old: int, new: tuple) 
 
 
 def bench_mcts(space: ToySpace, nodes: int) -> None:
-    search = grown_mcts(space, nodes)
+    search = synthetic_mcts(space, nodes)
     legacy = {
         "nodes": search.nodes,
         "nblocked": search.nblocked,
@@ -90,7 +96,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nodes", type=int, nargs="+", default=[1000, 10000])
     args = parser.parse_args()
-    space = ToySpace(max_depth=40)
+    space = ToySpace()
     print(f"{'':<22} {'pickle':^28} {'data-only JSON':^28}")
     cols = " ".join(f"{c:>9}" for c in ("save ms", "load ms", "MB"))
     print(f"{'state':<22} {cols} {cols}")
