@@ -70,7 +70,7 @@ def _dot_too_many_edges() -> list[str]:
 
 
 #: codes whose example cannot be a short text: generated here instead
-GENERATED = {"RG111", "RG112", "RG118", "RG168", "RG169"}
+GENERATED = {"RG111", "RG112", "RG118", "RG168"}
 _ALSO = re.compile(r"Also reported here: (RG\d{3}(?:, RG\d{3})*)")
 
 
@@ -100,7 +100,7 @@ def test_the_generated_examples_produce_their_codes(tmp_path: Path) -> None:
     many = _too_many_syntax_errors()
     assert many[-1] == "RG112" and many.count("RG112") == 1
     assert set(_unreadable(tmp_path)) == {"RG118"}
-    assert "RG169" in _dot_too_deep()
+    assert "RG168" in _dot_too_deep()
     assert "RG168" in _dot_too_many_edges()
 
 
