@@ -18,6 +18,7 @@ completion keep working on it (each at its real place).
 from __future__ import annotations
 
 import dataclasses
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
@@ -53,9 +54,14 @@ def _shift(value: Any, dl: int, dc: int) -> Any:
 
 @dataclass
 class ParseCache:
-    """Statement trees by text (parsed at line 1, column 1) and by text and place."""
+    """Statement trees by text (parsed at line 1, column 1) and by text and place.
+
+    The server's compiles run in a worker thread while requests are answered on the event
+    loop, so the tables are guarded by a lock.
+    """
 
     size: int = 8192
+    lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     relative: OrderedDict[tuple[str, str], tuple[ast.Item, ...] | None] = field(
         default_factory=OrderedDict
     )
@@ -69,6 +75,10 @@ class ParseCache:
             table.popitem(last=False)
 
     def items(self, chunk: str, path: str, line: int, column: int) -> tuple[ast.Item, ...] | None:
+        with self.lock:
+            return self._items(chunk, path, line, column)
+
+    def _items(self, chunk: str, path: str, line: int, column: int) -> tuple[ast.Item, ...] | None:
         key = (path, chunk, line, column)
         if key in self.placed:
             self.placed.move_to_end(key)

@@ -2,11 +2,14 @@
 
 Each test opens its own document (a unique URI), so tests in one module share the server
 without sharing state. ``debounce_ms`` is 0 so diagnostics follow each change at once; the
-tests wait for the notification itself, never for a time.
+tests wait for the notification itself, never for a time. Publications are counted per URI
+as the client stores them (:class:`_Published`), so a wait can never miss one that arrived
+in the same read as another.
 """
 
 from __future__ import annotations
 
+import asyncio
 import itertools
 import sys
 
@@ -17,11 +20,40 @@ from pytest_lsp import ClientServerConfig, LanguageClient
 _COUNTER = itertools.count()
 
 
+class _Published(dict):
+    """The client's ``diagnostics`` table, counting publications and waking waiters."""
+
+    def __init__(self, *args: object) -> None:
+        super().__init__(*args)
+        self.counts: dict[str, int] = {}
+        self.waiters: list[asyncio.Future[None]] = []
+
+    def __setitem__(self, uri: str, diagnostics: object) -> None:
+        super().__setitem__(uri, diagnostics)
+        self.counts[uri] = self.counts.get(uri, 0) + 1
+        for w in self.waiters:
+            if not w.done():
+                w.set_result(None)
+        self.waiters.clear()
+
+    async def changed(self) -> None:
+        fut: asyncio.Future[None] = asyncio.get_running_loop().create_future()
+        self.waiters.append(fut)
+        await fut
+
+
+def published(client: LanguageClient) -> _Published:
+    if not isinstance(client.diagnostics, _Published):
+        client.diagnostics = _Published(client.diagnostics)
+    return client.diagnostics
+
+
 @pytest_lsp.fixture(
     scope="module",
     config=ClientServerConfig(server_command=[sys.executable, "-m", "rgdsl.cli.main", "lsp"]),
 )
 async def client(lsp_client: LanguageClient):
+    published(lsp_client)
     await lsp_client.initialize_session(
         types.InitializeParams(
             capabilities=types.ClientCapabilities(),
@@ -39,20 +71,27 @@ def new_uri(name: str = "g") -> str:
 async def open_doc(client: LanguageClient, text: str, name: str = "g") -> str:
     """Open ``text`` as a new document and wait for its diagnostics."""
     uri = new_uri(name)
+    before = published(client).counts.get(uri, 0)
     client.text_document_did_open(
         types.DidOpenTextDocumentParams(
             text_document=types.TextDocumentItem(uri=uri, language_id="rg", version=1, text=text)
         )
     )
-    await wait_diagnostics(client, uri)
+    await wait_diagnostics(client, uri, before)
     return uri
 
 
-async def wait_diagnostics(client: LanguageClient, uri: str) -> list[types.Diagnostic]:
-    while True:
-        params = await client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
-        if params.uri == uri:
-            return list(params.diagnostics)
+def mark(client: LanguageClient, uri: str) -> int:
+    """How many times ``uri``'s diagnostics were published so far (for :func:`wait_diagnostics`)."""
+    return published(client).counts.get(uri, 0)
+
+
+async def wait_diagnostics(client: LanguageClient, uri: str, after: int) -> list[types.Diagnostic]:
+    """The diagnostics of the first publication for ``uri`` after the ``after``-th."""
+    table = published(client)
+    while table.counts.get(uri, 0) <= after:
+        await table.changed()
+    return list(table[uri])
 
 
 def position_of(text: str, needle: str, nth: int = 0, delta: int = 0) -> types.Position:

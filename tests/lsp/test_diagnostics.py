@@ -11,7 +11,7 @@ from pytest_lsp import LanguageClient
 
 from rgdsl.lang.compile import compile_source
 from rgdsl.resources import resolve
-from tests.lsp.conftest import open_doc, wait_diagnostics
+from tests.lsp.conftest import mark, open_doc, wait_diagnostics
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 
@@ -45,6 +45,7 @@ async def test_an_unknown_name_is_reported_at_the_name_with_its_code(
 
 async def test_every_change_is_rechecked(client: LanguageClient) -> None:
     uri = await open_doc(client, GOOD)
+    before = mark(client, uri)
     client.text_document_did_change(
         types.DidChangeTextDocumentParams(
             text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=2),
@@ -59,7 +60,7 @@ async def test_every_change_is_rechecked(client: LanguageClient) -> None:
             ],
         )
     )
-    diags = await wait_diagnostics(client, uri)
+    diags = await wait_diagnostics(client, uri, before)
     assert [d.code for d in diags] == ["RG201"]
 
 
@@ -100,6 +101,7 @@ async def test_the_last_of_several_quick_edits_is_what_gets_reported(
     client: LanguageClient,
 ) -> None:
     uri = await open_doc(client, GOOD)
+    before = mark(client, uri)
     for version, text in ((2, TYPO), (3, GOOD.replace("node s\n", "node s\nnode unused\n"))):
         client.text_document_did_change(
             types.DidChangeTextDocumentParams(
@@ -107,20 +109,21 @@ async def test_the_last_of_several_quick_edits_is_what_gets_reported(
                 content_changes=[types.TextDocumentContentChangeWholeDocument(text=text)],
             )
         )
-    while True:
-        params = await client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
-        if params.uri == uri and params.version == 3:
-            break
-        assert params.uri != uri or params.version == 2  # never an older version after 3
-    assert [d.code for d in params.diagnostics] == ["RG325"]
+    # version 2 may or may not be published (a compile may start before version 3 arrives);
+    # version 3 is, and last
+    diags = await wait_diagnostics(client, uri, before)
+    if [d.code for d in diags] == ["RG201"]:
+        diags = await wait_diagnostics(client, uri, before + 1)
+    assert [d.code for d in diags] == ["RG325"]
 
 
 async def test_closing_a_document_clears_its_diagnostics(client: LanguageClient) -> None:
     uri = await open_doc(client, TYPO)
+    before = mark(client, uri)
     client.text_document_did_close(
         types.DidCloseTextDocumentParams(text_document=types.TextDocumentIdentifier(uri=uri))
     )
-    assert await wait_diagnostics(client, uri) == []
+    assert await wait_diagnostics(client, uri, before) == []
 
 
 async def test_the_code_links_to_its_explain_page(client: LanguageClient) -> None:

@@ -9,7 +9,7 @@ import pytest_lsp
 from lsprotocol import types
 from pytest_lsp import ClientServerConfig, LanguageClient
 
-from tests.lsp.conftest import open_doc
+from tests.lsp.conftest import open_doc, published
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 
@@ -22,6 +22,7 @@ TEXT = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\nrule r: s => link\
     config=ClientServerConfig(server_command=[sys.executable, "-m", "rgdsl.lsp"]),
 )
 async def utf8_client(lsp_client: LanguageClient):
+    published(lsp_client)
     await lsp_client.initialize_session(
         types.InitializeParams(
             capabilities=types.ClientCapabilities(
