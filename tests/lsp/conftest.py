@@ -1,7 +1,8 @@
-"""A real ``rgc lsp`` subprocess per test module, driven over its protocol with pytest-lsp.
+"""One real ``rgc lsp`` subprocess for the whole test session, driven over its protocol with
+pytest-lsp (started as ``python -m rgdsl.cli.main lsp``, the ``rgc lsp`` command).
 
-Each test opens its own document (a unique URI), so tests in one module share the server
-without sharing state. ``debounce_ms`` is 0 so diagnostics follow each change at once; the
+Each test opens its own document (a unique URI), so all tests share the server without
+sharing state. ``debounce_ms`` is 0 so diagnostics follow each change at once; the
 tests wait for the notification itself, never for a time. Publications are counted per URI
 as the client stores them (:class:`_Published`), so a wait can never miss one that arrived
 in the same read as another.
@@ -49,7 +50,7 @@ def published(client: LanguageClient) -> _Published:
 
 
 @pytest_lsp.fixture(
-    scope="module",
+    scope="session",
     config=ClientServerConfig(server_command=[sys.executable, "-m", "rgdsl.cli.main", "lsp"]),
 )
 async def client(lsp_client: LanguageClient):

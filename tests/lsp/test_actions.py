@@ -12,7 +12,7 @@ from rgdsl.resources import resolve
 from tests.lsp.conftest import open_doc
 from tests.lsp.test_navigation import apply
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = pytest.mark.asyncio(loop_scope="session")
 
 STANDARD = resolve("grammars", "standard").read_text()
 HEADER = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\n"

@@ -13,7 +13,7 @@ from rgdsl.lang.compile import compile_source
 from rgdsl.resources import resolve
 from tests.lsp.conftest import mark, open_doc, wait_diagnostics
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = pytest.mark.asyncio(loop_scope="session")
 
 GOOD = """rg 1
 grammar g

@@ -11,14 +11,14 @@ from pytest_lsp import ClientServerConfig, LanguageClient
 
 from tests.lsp.conftest import open_doc, published
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = pytest.mark.asyncio(loop_scope="session")
 
 # one astral character where a name belongs: RG101 covers exactly it
 TEXT = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\nrule r: s => link\nnode \U0001f600\n"
 
 
 @pytest_lsp.fixture(
-    scope="module",
+    scope="session",
     config=ClientServerConfig(server_command=[sys.executable, "-m", "rgdsl.lsp"]),
 )
 async def utf8_client(lsp_client: LanguageClient):

@@ -9,7 +9,7 @@ from pytest_lsp import LanguageClient
 from rgdsl.resources import resolve
 from tests.lsp.conftest import open_doc, position_of
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = pytest.mark.asyncio(loop_scope="session")
 
 STANDARD = resolve("grammars", "standard").read_text()
 
