@@ -186,3 +186,26 @@ def test_a_lost_node_s_tasks_run_again_and_the_search_ends_as_a_serial_one(
     assert lost == [None]
     assert max(attempts(log)[s] for s in gated) == 2  # the lost node's evaluation, again
     assert _rows(store) == _serial(space, new_store, iterations=6)
+
+
+def test_rgc_search_runs_real_evaluations_on_the_cluster(tmp_path: Path, on_ray_cluster) -> None:
+    """End to end: the command line, MuJoCo and MPPI (tiny profile) on both nodes, from a
+    working directory holding a folder named rgdsl."""
+    (tmp_path / "rgdsl").mkdir()
+    store = tmp_path / "run.sqlite"
+    rgc = str(Path(sys.executable).with_name("rgc"))
+    args = ["search", "standard", "--algo", "random", "-n", "2", "-j", "2", "--profile", "tiny"]
+    args += ["--executor", "ray", "--eval-timeout", "600", "--store", str(store)]
+    out = subprocess.run(
+        [rgc, *args],
+        cwd=tmp_path,
+        env=on_ray_cluster.env(),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    with Store.open(store) as s:
+        rows = list(s.iter_evaluations())
+    assert len(rows) >= 2 and any(r.reward is not None for r in rows)
+    assert not any(r.reason.startswith(("worker died", "timed out")) for r in rows)
