@@ -11,8 +11,10 @@ from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.lang import ast
 from rgdsl.lang.unparse import format_angle, format_number
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
+from rgdsl.lsp.positions import LineIndex
 
 __all__ = [
+    "attr_schema",
     "attribute_rows",
     "rule_text",
     "spec_text",
@@ -108,7 +110,7 @@ def attribute_rows(
     return rows
 
 
-def rule_text(text: str, rule: ast.RuleBlock | ast.RuleRefine, offsets: object) -> str:
+def rule_text(text: str, rule: ast.RuleBlock | ast.RuleRefine, offsets: LineIndex) -> str:
     """``LHS → RHS`` on one line: each side's statements as written, joined by ``;``."""
     if isinstance(rule, ast.RuleRefine):
         return f"{rule.source.text} → {rule.target.text}"
@@ -118,7 +120,7 @@ def rule_text(text: str, rule: ast.RuleBlock | ast.RuleRefine, offsets: object) 
         for stmt in block.stmts:
             if stmt.span is None:
                 continue
-            start, end = offsets.span_offsets(stmt.span)  # type: ignore[attr-defined]
+            start, end = offsets.span_offsets(stmt.span)
             parts.append(" ".join(text[start:end].split()))
         return "; ".join(parts) or "(nothing)"
 
