@@ -9,7 +9,7 @@ from pytest_lsp import LanguageClient
 from rgdsl.lang.compile import compile_source
 from rgdsl.lang.fmt import format_text
 from rgdsl.resources import resolve
-from tests.lsp.conftest import open_doc
+from tests.lsp.session import open_doc
 from tests.lsp.test_navigation import apply
 
 pytestmark = pytest.mark.asyncio(loop_scope="session")

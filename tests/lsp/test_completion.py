@@ -7,7 +7,7 @@ from lsprotocol import types
 from pytest_lsp import LanguageClient
 
 from rgdsl.resources import resolve
-from tests.lsp.conftest import new_uri, open_doc
+from tests.lsp.session import new_uri, open_doc
 
 pytestmark = pytest.mark.asyncio(loop_scope="session")
 

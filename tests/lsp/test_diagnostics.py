@@ -11,7 +11,7 @@ from pytest_lsp import LanguageClient
 
 from rgdsl.lang.compile import compile_source
 from rgdsl.resources import resolve
-from tests.lsp.conftest import mark, open_doc, wait_diagnostics
+from tests.lsp.session import mark, open_doc, wait_diagnostics
 
 pytestmark = pytest.mark.asyncio(loop_scope="session")
 

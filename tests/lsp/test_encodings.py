@@ -9,7 +9,7 @@ import pytest_lsp
 from lsprotocol import types
 from pytest_lsp import ClientServerConfig, LanguageClient
 
-from tests.lsp.conftest import open_doc, published
+from tests.lsp.session import open_doc, published
 
 pytestmark = pytest.mark.asyncio(loop_scope="session")
 

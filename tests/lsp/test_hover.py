@@ -7,7 +7,7 @@ from lsprotocol import types
 from pytest_lsp import LanguageClient
 
 from rgdsl.resources import resolve
-from tests.lsp.conftest import open_doc, position_of
+from tests.lsp.session import open_doc, position_of
 
 pytestmark = pytest.mark.asyncio(loop_scope="session")
 
