@@ -92,9 +92,7 @@ class SearchMeta:
         """Human-readable differences in the identity fields (empty when compatible)."""
         out = []
         for name in IDENTITY_FIELDS:
-            mine, theirs = getattr(self, name), getattr(other, name)
-            if _canon(mine) != _canon(theirs):
-                out.append(f"{name}: store has {_short(mine)}, this run has {_short(theirs)}")
+            out.extend(_differences(name, getattr(self, name), getattr(other, name)))
         return out
 
 
@@ -116,6 +114,24 @@ _META_TYPES: dict[str, tuple[type, str]] = {
 
 def _canon(value: Any) -> str:
     return json.dumps(value, sort_keys=True)
+
+
+def _differences(name: str, mine: Any, theirs: Any) -> list[str]:
+    """One line per differing leaf: a truncated dump of two whole configs hides which of their
+    keys differs (a resume with another --profile showed two cut-off JSON objects)."""
+    if _canon(mine) == _canon(theirs):
+        return []
+    if isinstance(mine, dict) and isinstance(theirs, dict):
+        out = []
+        for key in sorted(set(mine) | set(theirs), key=str):
+            if key not in mine:
+                out.append(f"{name}.{key}: the store has none, this run has {_short(theirs[key])}")
+            elif key not in theirs:
+                out.append(f"{name}.{key}: the store has {_short(mine[key])}, this run has none")
+            else:
+                out.extend(_differences(f"{name}.{key}", mine[key], theirs[key]))
+        return out
+    return [f"{name}: store has {_short(mine)}, this run has {_short(theirs)}"]
 
 
 def _short(value: Any) -> str:
