@@ -143,6 +143,7 @@ def eval_cmd(
 ) -> None:
     """Evaluate DESIGN (a design file, or a grammar with --rules/--indices)."""
     from rgdsl.cli.paths import atomic_output, check_output, write_text
+    from rgdsl.cli.progress_columns import ControlStepsColumn
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -162,7 +163,7 @@ def eval_cmd(
     with Progress(
         TextColumn("evaluating"),
         BarColumn(),
-        TextColumn("{task.completed}/{task.total} control steps"),
+        ControlStepsColumn(),
         TimeElapsedColumn(),
         console=console,
         transient=True,
