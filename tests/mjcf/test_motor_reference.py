@@ -50,8 +50,14 @@ def wheel() -> Robot:
         (
             robots.link(0, -1, kind="body", density=BODY_DENSITY),
             robots.link(
-                1, 0, kind="wheel", control="velocity", shape="cylinder", length=0.05,
-                radius=0.1, axis=(1.0, 0.0, 0.0),
+                1,
+                0,
+                kind="wheel",
+                control="velocity",
+                shape="cylinder",
+                length=0.05,
+                radius=0.1,
+                axis=(1.0, 0.0, 0.0),
             ),
         )
     )
