@@ -1,7 +1,9 @@
 """``rgc inspect``: what robot a design file describes.
 
 Prints the link count, joints by type, degrees of freedom and, per link in BFS (= DOF) order,
-its parent, joint type, shape, length, radius and (normalised) mass, then the total mass.
+its parent, joint type, shape, length, radius, mass after the original's body-mass
+normalisation and nominal mass (length x density as written, ``*`` where the normalisation
+changed it), then the total mass and which links were normalised.
 ``--json`` prints the same as one JSON object. With ``--grammar`` the file's derivation is
 replayed against that grammar and must reproduce the stored design.
 """
@@ -21,8 +23,16 @@ if TYPE_CHECKING:
 __all__ = ["inspect_cmd", "robot_report"]
 
 
-def robot_report(robot: Robot) -> dict:
-    """The report as plain data."""
+def robot_report(robot: Robot, nominal: Robot | None = None) -> dict:
+    """The report as plain data.
+
+    ``nominal`` is the same robot built without the body-mass normalisation; with it, each link
+    also reports the mass its attributes say (``nominal_mass``) and whether the normalisation
+    rewrote it (``normalised``), so the hidden rule of the original is visible.
+    """
+    from rgdsl.robot.mass import is_body_link
+
+    nominal_links = nominal.links if nominal is not None else robot.links
     return {
         "links": len(robot.links),
         "dof": robot.dof,
@@ -40,8 +50,10 @@ def robot_report(robot: Robot) -> dict:
                 "length": link.length,
                 "radius": link.radius,
                 "mass": link.mass,
+                "nominal_mass": plain.mass,
+                "normalised": is_body_link(link),
             }
-            for link in robot.links
+            for link, plain in zip(robot.links, nominal_links, strict=True)
         ],
     }
 
@@ -62,7 +74,9 @@ def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -
 
         g = load_grammar_arg(grammar)
     loaded = load_design(design, g, force=force)
-    report = robot_report(build_robot(loaded.graph))
+    report = robot_report(
+        build_robot(loaded.graph), build_robot(loaded.graph, normalize_mass=False)
+    )
     report = {
         "design": str(design),
         "complete": loaded.complete,
@@ -79,12 +93,23 @@ def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -
     click.echo(f"{report['links']} links, {report['dof']} DOF; joints: {joints}")
     click.echo(
         f"{'link':>4} {'parent':>6} {'joint':<6} {'m':1} {'shape':<8} {'length':>7} "
-        f"{'radius':>7} {'mass':>7}"
+        f"{'radius':>7} {'mass':>7} {'nominal':>8}  symbol"
     )
     for row in report["per_link"]:
+        mark = "*" if row["normalised"] else " "
         click.echo(
             f"{row['index']:>4} {row['parent']:>6} {row['joint']:<6} "
             f"{'M' if row['mirrored'] else ' '} {row['shape']:<8} {row['length']:>7.3f} "
-            f"{row['radius']:>7.3f} {row['mass']:>7.4f}  {row['symbol']}"
+            f"{row['radius']:>7.3f} {row['mass']:>7.4f} {row['nominal_mass']:>7.4f}{mark}  "
+            f"{row['symbol']}"
         )
     click.echo(f"total mass {report['total_mass']:.4f} kg")
+    normalised = [row["index"] for row in report["per_link"] if row["normalised"]]
+    if normalised:
+        body = sum(row["mass"] for row in report["per_link"] if row["normalised"])
+        click.echo(
+            f"* body-mass normalisation: links {', '.join(map(str, normalised))} have radius "
+            f"0.045 m, so (as in the original RoboGrammar) they share {body:.4f} kg, the "
+            f"length x density of the last of them; 'nominal' is length x density as written "
+            f"(docs/language.md, 'Mass')."
+        )
