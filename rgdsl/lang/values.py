@@ -200,13 +200,16 @@ def _to_si(q: ast.Quantity, name: str, dimension: Dimension | None, value: float
             )
         )
     if q.unit not in UNITS:
-        hint = did_you_mean(q.unit, list(UNITS))
+        # Suggest only units of the attribute's own dimension: the closest spelling of all
+        # units turned `radius: 2 kg` into `kg/m`, a density, which is wrong for a radius.
+        own = [unit for unit, (unit_dim, _) in UNITS.items() if unit_dim == dimension]
+        hint = did_you_mean(q.unit, own)
         raise _Bad(
             _err(
                 "RG206",
                 f"unknown unit '{q.unit}'",
                 q.unit_span or q.span,
-                hint or f"units: {', '.join(UNITS)}",
+                hint or f"'{name}' is {_DIMENSION_WORDS[dimension]}",
             )
         )
     unit_dim, to_si = UNITS[q.unit]
