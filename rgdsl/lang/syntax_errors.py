@@ -274,6 +274,21 @@ def describe_syntax_error(
     if code is not None:
         entry = _CATALOGUE[code]
         notes = [expected] if expected else []
+        if code == "RG109":
+            # "expected '{', '}', a name" at the next block's keyword hid which brace was open
+            local_line = line - line0 + 1
+            local_col = col - (col0 - 1 if local_line == 1 else 0)
+            opened = _unclosed_brace(text, _offset(text, local_line, local_col))
+            if opened is not None:
+                o_line, o_col, opener = opened
+                o_line += line0 - 1
+                if o_line == line0:
+                    o_col += col0 - 1
+                what = f"'{opener} {{'" if opener else "'{'"
+                notes = [
+                    f"the {what} opened at line {o_line}, column {o_col} is not closed before "
+                    f"this; add '}}' where that block ends"
+                ]
         if where:
             notes.append(f"the statement is cut short by '{cut_by}'; it starts at line {line0}")
         return Diagnostic(
@@ -312,3 +327,44 @@ def _end_position(text: str) -> tuple[int, int]:
     offset = len(text)
     line = text.count("\n", 0, offset) + 1
     return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+def _offset(text: str, line: int, col: int) -> int:
+    """The offset in ``text`` of 1-based ``line``:``col`` (clamped to the text)."""
+    start = 0
+    for _ in range(line - 1):
+        nl = text.find("\n", start)
+        if nl < 0:
+            return len(text)
+        start = nl + 1
+    return min(start + col - 1, len(text))
+
+
+def _unclosed_brace(text: str, end: int) -> tuple[int, int, str] | None:
+    """(line, column, word before it) of the innermost '{' still open at ``end``.
+
+    Comments (``#`` to the end of the line) and quoted strings are skipped, so a brace in them
+    does not count.
+    """
+    stack: list[int] = []
+    i = 0
+    while i < end:
+        ch = text[i]
+        if ch == "#":
+            nl = text.find("\n", i)
+            i = end if nl < 0 else nl
+        elif ch == '"':
+            close = text.find('"', i + 1)
+            i = end if close < 0 else close
+        elif ch == "{":
+            stack.append(i)
+        elif ch == "}" and stack:
+            stack.pop()
+        i += 1
+    if not stack:
+        return None
+    at = stack[-1]
+    line = text.count("\n", 0, at) + 1
+    col = at - (text.rfind("\n", 0, at) + 1) + 1
+    words = text[:at].split()
+    return line, col, words[-1] if words and words[-1].isidentifier() else ""
