@@ -83,16 +83,28 @@ def select_gl_backend() -> str:
     )
 
 
+#: Near clipping plane in metres. MuJoCo scales ``znear`` by the model's extent, which the
+#: 80 m terrain floor makes ~80 m, so the near plane sat 0.8 m from the camera and cut the
+#: ground in front of it away: a black band at the bottom of every render.
+NEAR_CLIP_M = 0.01
+
+
 class RenderConfig:
-    """Image size and tracking-camera placement (metres and degrees)."""
+    """Image size and tracking-camera placement (metres and degrees).
+
+    ``distance=None`` fits the camera to the robot (its whole start pose in frame plus a
+    margin, at least 1.2 m), so a long design is not cut off at the edge. The elevation is steep
+    enough (-35°) that the top edge of the frame still looks down at the ground: at -20° the
+    view rose above the horizon into the empty (black) background.
+    """
 
     def __init__(
         self,
         width: int = 640,
         height: int = 480,
-        distance: float = 1.2,
+        distance: float | None = None,
         azimuth: float = 60.0,
-        elevation: float = -20.0,
+        elevation: float = -35.0,
         fps: int = 30,
     ) -> None:
         if width < 1 or height < 1 or fps < 1:
@@ -108,6 +120,7 @@ def _renderer(model: mujoco.MjModel, config: RenderConfig) -> mujoco.Renderer:
 
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, config.width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, config.height)
+    model.vis.map.znear = NEAR_CLIP_M / max(float(model.stat.extent), 1e-6)
     try:
         return mujoco.Renderer(model, height=config.height, width=config.width)
     except Exception as err:  # mujoco raises several types for a missing GL context
@@ -119,13 +132,39 @@ def _renderer(model: mujoco.MjModel, config: RenderConfig) -> mujoco.Renderer:
         ) from err
 
 
-def _camera(model: mujoco.MjModel, config: RenderConfig) -> mujoco.MjvCamera:
+#: Closest the fitted camera comes (the old fixed distance, right for a small robot).
+MIN_DISTANCE_M = 1.2
+
+
+def fitted_distance(model: mujoco.MjModel, data: mujoco.MjData, config: RenderConfig) -> float:
+    """Camera distance at which every robot geom at its current pose fits the frame.
+
+    The bounding sphere of the robot's geoms (world body excluded) around the root's subtree
+    centre of mass, which the tracking camera looks at, must fit the narrower field of view,
+    with a 15 % margin.
+    """
+    import mujoco
+
+    root = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "link0")
+    centre = data.subtree_com[root] if root >= 0 else np.zeros(3)
+    robot = model.geom_bodyid > 0
+    if not robot.any():
+        return MIN_DISTANCE_M
+    reach = np.linalg.norm(data.geom_xpos[robot] - centre, axis=1) + model.geom_rbound[robot]
+    half_fovy = np.radians(model.vis.global_.fovy) / 2.0
+    half_fov = min(half_fovy, np.arctan(np.tan(half_fovy) * config.width / config.height))
+    return max(MIN_DISTANCE_M, 1.15 * float(reach.max()) / float(np.sin(half_fov)))
+
+
+def _camera(model: mujoco.MjModel, config: RenderConfig, data: mujoco.MjData) -> mujoco.MjvCamera:
     import mujoco
 
     camera = mujoco.MjvCamera()
     camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
     camera.trackbodyid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "link0")
-    camera.distance = config.distance
+    camera.distance = (
+        config.distance if config.distance is not None else fitted_distance(model, data, config)
+    )
     camera.azimuth = config.azimuth
     camera.elevation = config.elevation
     return camera
@@ -139,7 +178,7 @@ def render_still(model: mujoco.MjModel, config: RenderConfig | None = None) -> n
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     with _renderer(model, config) as renderer:
-        renderer.update_scene(data, camera=_camera(model, config))
+        renderer.update_scene(data, camera=_camera(model, config, data))
         return renderer.render().copy()
 
 
@@ -168,7 +207,7 @@ def render_rollout(
     nstep = round(seconds / model.opt.timestep)
     every = max(1, round(1.0 / (config.fps * model.opt.timestep)))
     frames: list[np.ndarray] = []
-    camera = _camera(model, config)
+    camera = _camera(model, config, data)  # fitted to the start pose, then fixed
     with _renderer(model, config) as renderer:
         for step in range(nstep + 1):
             if step % every == 0:
