@@ -65,8 +65,10 @@ class RandomSearch(SearchBackend):
                 self._end_iteration()
 
     def observe(self, proposal: Proposal, outcome: Outcome) -> None:
-        if proposal.iteration != self.iterations_done:
-            return  # a batch-mate of an iteration that has already ended
+        # With -j N, N walks are out at once. Walks are independent draws, so whichever comes
+        # back valid ends the *current* iteration and an invalid one is a failed try of it,
+        # as in a serial run; no worker's result is wasted. (A proposal's ``iteration`` is
+        # the one current when it was proposed.)
         self.tries += 1
         if outcome.valid or self.tries >= self.config.max_tries:
             self._end_iteration()

@@ -25,3 +25,14 @@ def test_virtual_losses_are_gone_once_every_outcome_is_back(space) -> None:
     for p in out:
         mcts.observe(p, toy_reward(p.state, 0))
     assert mcts.virtual == {}
+
+
+def test_random_search_counts_every_walk_that_was_out_at_once(space) -> None:
+    """Four walks proposed together: each valid one ends an iteration, none is wasted."""
+    from rgdsl.search.base import Outcome
+
+    rs = get_backend("random")(space, seed=0)
+    out = [rs.propose() for _ in range(4)]
+    for p in out:
+        rs.observe(p, Outcome(1.0, ""))
+    assert rs.iterations_done == 4
