@@ -136,11 +136,11 @@ def test_a_hung_evaluation_times_out_and_its_worker_is_replaced(space, new_store
     evaluate = FaultyEvaluator(str(log), frozenset({SECOND}), how="hang")
     pool = ProcessPool(2)
     try:
-        _search(space, store, evaluate, pool, faults=FaultPolicy(eval_timeout=2.0))
+        _search(space, store, evaluate, pool, faults=FaultPolicy(eval_timeout=5.0))
     finally:
         pool.shutdown()
     hung = next(r for r in store.iter_evaluations() if r.eval_index == 1)
-    assert (hung.reward, hung.reason) == (None, "timed out: no result within 2 s")
+    assert (hung.reward, hung.reason) == (None, "timed out: no result within 5 s")
     assert attempts(log)[SECOND] == 1  # a hang is not retried
     hung_pid = int((log / f"attempt-{SECOND}-0").read_text())
     assert not _alive(hung_pid)
