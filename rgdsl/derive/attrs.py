@@ -16,12 +16,25 @@ from dataclasses import dataclass, fields, replace
 from typing import Any, Literal
 
 __all__ = [
+    "BODY_RADIUS",
     "JOINT_FIELDS",
     "LINK_FIELDS",
     "JointAttrs",
     "LinkAttrs",
     "axis_angle_quaternion",
+    "is_body_radius",
 ]
+
+#: Radius that marks a body segment in the original RoboGrammar: every link of this radius gets
+#: its density rewritten by the body-mass normalisation (original-semantics §2.2,
+#: :mod:`rgdsl.robot.mass`). Here, below the robot layer, so that ``rgc check`` can warn.
+BODY_RADIUS = 0.045
+
+
+def is_body_radius(radius: float) -> bool:
+    """``numpy.isclose(radius, 0.045)`` (rtol 1e-5, atol 1e-8), as the original tests it."""
+    return abs(radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
+
 
 Vec3 = tuple[float, float, float]
 Shape = Literal["capsule", "cylinder"]

@@ -19,9 +19,10 @@ Findings (codes in ``docs/diagnostics.md``): RG320 unproductive nonterminal, RG3
 symbol, RG322 unreachable rule, RG323 rule that can never match, RG324 duplicate rule,
 RG325 unused symbol, RG326 unused type, and the tree-building findings RG327 (a node gets
 edges from two different parents), RG328 (an edge into a kept node whose own parent edge the
-rule does not consume) and RG329 (a rule creates a directed cycle). All are warnings: the
-original accepts
-such rules (its builder, like rgdsl's, unfolds a DAG by duplicating shared subtrees), so an
+rule does not consume) and RG329 (a rule creates a directed cycle); RG330 warns of a link
+the body-mass normalisation will rewrite (radius 0.045 m, but not the original's body
+segment). All are warnings: the original accepts such rules (its builder, like rgdsl's,
+unfolds a DAG by duplicating shared subtrees), so an
 imported grammar still compiles; ``rgc check --strict`` fails on them.
 
 The robot builder unfolds the design graph into a kinematic tree, one copy of a node per edge
@@ -32,8 +33,10 @@ unfolded at all.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
+from rgdsl.derive.attrs import LinkAttrs, is_body_radius
 from rgdsl.derive.grammar import Grammar
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, Severity, Span
@@ -312,4 +315,60 @@ def analyse(
             )
         else:
             seen[key] = rule
+    _mass_rule_checks(grammar, out)
     return out
+
+
+#: The original's body segment (length m, density kg/m): the part the body-mass normalisation
+#: was made for, so a grammar that uses it as is gets no RG330 (the shipped ones do).
+STANDARD_BODY_SEGMENT = (0.15, 3.0)
+
+
+def _is_standard_segment(attrs: LinkAttrs) -> bool:
+    length, density = STANDARD_BODY_SEGMENT
+    return math.isclose(attrs.length, length) and math.isclose(attrs.density, density)
+
+
+def _mass_warning(what: str, attrs: LinkAttrs, span: Span | None) -> Diagnostic:
+    return _warn(
+        "RG330",
+        f"{what} has radius 0.045 m, so the body-mass normalisation rewrites its density: "
+        f"all links of that radius in a design together weigh {attrs.mass:g} kg (the last "
+        f"one's {attrs.length:g} m x {attrs.density:g} kg/m), whatever their number, instead "
+        f"of {attrs.mass:g} kg each",
+        span,
+        "this is the original RoboGrammar's rule (docs/language.md, 'Mass'); to keep "
+        "length x density, give the link another radius, e.g. 0.044 m",
+    )
+
+
+def _mass_rule_checks(grammar: Grammar, out: list[Diagnostic]) -> None:
+    """RG330: a link of the body radius that is not the original's body segment.
+
+    Checked on component types and on right-hand labels whose attributes differ from their
+    type's (inline ``{ ... }``); a kept node whose ``radius`` is overridden to 0.045 m too.
+    """
+    types = {t.name: t for t in grammar.types if t.kind == "node"}
+    for t in types.values():
+        attrs = t.attrs
+        if isinstance(attrs, LinkAttrs) and is_body_radius(attrs.radius):
+            if not _is_standard_segment(attrs):
+                out.append(_mass_warning(f"link type '{t.name}'", attrs, t.span))
+    for rule in grammar.rules:
+        for node in rule.rhs_nodes:
+            attrs = node.label.link if node.label is not None else None
+            own = types.get(node.label.type_name or "") if node.label is not None else None
+            if attrs is not None and own is not None and own.attrs == attrs:
+                attrs = None  # the type itself, already checked
+            if attrs is not None and node.overrides:
+                attrs = attrs.with_values(**dict(node.overrides))
+            radius = dict(node.overrides).get("radius")
+            if attrs is None and radius is not None and is_body_radius(radius):
+                attrs = LinkAttrs().with_values(**dict(node.overrides))
+            if attrs is None or not is_body_radius(attrs.radius) or _is_standard_segment(attrs):
+                continue
+            out.append(
+                _mass_warning(
+                    f"rule '{rule.name}': link '{node.name}'", attrs, node.span or rule.span
+                )
+            )

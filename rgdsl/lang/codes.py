@@ -77,6 +77,7 @@ CODES: dict[str, tuple[Severity, str]] = {
     "RG327": (W, "a node with edges from several parents (not a tree)"),
     "RG328": (W, "an edge into a kept node that may already have a parent"),
     "RG329": (W, "a rule that creates a directed cycle"),
+    "RG330": (W, "a link whose density the body-mass normalisation rewrites"),
 }
 
 

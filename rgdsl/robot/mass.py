@@ -10,17 +10,15 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from rgdsl.derive.attrs import BODY_RADIUS, is_body_radius
 from rgdsl.robot.model import Link
 
 __all__ = ["BODY_RADIUS", "is_body_link", "normalize_mass"]
 
-#: Radius that marks a body link in the original.
-BODY_RADIUS = 0.045
-
 
 def is_body_link(link: Link) -> bool:
     """``numpy.isclose(link.radius, 0.045)`` (rtol 1e-5, atol 1e-8) without numpy."""
-    return abs(link.radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
+    return is_body_radius(link.radius)
 
 
 def normalize_mass(links: tuple[Link, ...]) -> tuple[Link, ...]:
