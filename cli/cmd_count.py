@@ -110,11 +110,7 @@ def count(
         )
         click.echo(f"by minimal steps: {_fmt(dp.by_steps)}")
         click.echo(f"by links: {_fmt(dp.by_links)}")
-        checked = (
-            f"cross-checked against the state search up to {dp.verified_up_to} steps"
-            if dp.verified_up_to >= 0
-            else "not cross-checked"
-        )
+        checked = _cross_check_note(dp.verified_up_to, dp.by_steps)
         click.echo(f"generating polynomials over {dp.hole_types} hole types; {checked}")
         if not enumerate_:
             return
@@ -175,3 +171,27 @@ def _enumerate(g: object, max_steps: int, mode: str, result: object) -> None:
             f"enumeration {len(naive)}; this is a bug in rgdsl, please report it"
         )
     click.echo("cross-check: OK")
+
+
+def _cross_check_note(verified_up_to: int, by_steps: dict[int, int]) -> str:
+    """What the cross-check compared. A check below the shortest design's length compared
+    two empty counts, and "cross-checked up to 7 steps" then claimed more than it showed."""
+    if verified_up_to < 0:
+        return "not cross-checked"
+    shortest = min(by_steps, default=None)
+    if shortest is None or shortest > verified_up_to:
+        needs = (
+            f"the shortest design needs {shortest} steps"
+            if shortest is not None
+            else "there is no complete design within the budget"
+        )
+        more = f" (pass --verify-steps {shortest} to check it)" if shortest is not None else ""
+        return (
+            f"the cross-check against the state search (up to {verified_up_to} steps) compared "
+            f"nothing: {needs}{more}"
+        )
+    checked = sum(c for k, c in by_steps.items() if k <= verified_up_to)
+    return (
+        f"cross-checked against the state search up to {verified_up_to} steps "
+        f"({checked} design{'' if checked == 1 else 's'})"
+    )
