@@ -97,11 +97,25 @@ def overhead_ms(executor: Any, space: Any, n: int = 100) -> float:
     return (time.perf_counter() - start) / n * 1000
 
 
-def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, float]:
-    """Seconds the driver spends per evaluation (all of it: the evaluator is trivial)."""
+def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, float, float, float]:
+    """Seconds the driver spends per evaluation (all of it: the evaluator is trivial): mean,
+    count, late-run mean, and of the mean the backend's propose (design) and observe
+    (learning) parts."""
     cls = get_backend(algo)
     options = {"num_iterations": iterations} if algo == "ghs" else {}
     backend = cls(space, cls.config_from_dict(options), seed=0)
+    spent = {"propose": 0.0, "observe": 0.0}
+    for name in spent:
+        inner = getattr(backend, name)
+
+        def timed(*a: Any, _inner: Any = inner, _name: str = name) -> Any:
+            t0 = time.perf_counter()
+            try:
+                return _inner(*a)
+            finally:
+                spent[_name] += time.perf_counter() - t0
+
+        setattr(backend, name, timed)
     times: list[float] = []
     last = [time.perf_counter()]
 
@@ -129,7 +143,25 @@ def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, flo
         n = store.count_evaluations()
         store.close()
     tail = times[-max(1, len(times) // 4) :]  # the late run (GHS: mostly greedy walks)
-    return wall / n, n, sum(tail) / len(tail)
+    return wall / n, n, sum(tail) / len(tail), spent["propose"] / n, spent["observe"] / n
+
+
+def _ceiling(space: Any, iterations: tuple[int, int, int]) -> None:
+    print("\n## the driver's ceiling (synthetic reward, nothing simulated)")
+    print(
+        "| backend | evaluations | driver s/eval (mean) | of which design / learning | "
+        f"late-run s/eval | workers kept busy at {PAPER_EVAL_CPU_S} s/eval (mean / late) |"
+    )
+    print("|---|---|---|---|---|---|")
+    for algo, iters in zip(("random", "mcts", "ghs"), iterations, strict=True):
+        if iters <= 0:
+            continue
+        mean, n, late, design, learn = driver_cost(space, algo, iters)
+        print(
+            f"| {algo} | {n} | {mean:.4f} | {design:.4f} / {learn:.4f} | {late:.4f} | "
+            f"{PAPER_EVAL_CPU_S / mean:,.0f} / {PAPER_EVAL_CPU_S / late:,.0f} |"
+        )
+    print(f"\nload average at end: {os.getloadavg()[0]:.1f}")
 
 
 def main() -> None:
@@ -137,12 +169,23 @@ def main() -> None:
     ap.add_argument("--evals", type=int, default=8, help="iterations per throughput run")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--skip-ray", action="store_true")
-    ap.add_argument("--driver-iterations", type=int, nargs=3, default=(200, 200, 20))
+    ap.add_argument(
+        "--driver-iterations",
+        type=int,
+        nargs=3,
+        default=(200, 200, 20),
+        metavar=("RANDOM", "MCTS", "GHS"),
+        help="iterations of each backend for the driver's ceiling (0 skips one)",
+    )
+    ap.add_argument("--driver-only", action="store_true", help="only the driver's ceiling")
     args = ap.parse_args()
     os.environ.pop("RAY_ADDRESS", None)  # a local Ray instance, not somebody's cluster
     space = GrammarSpace(load_grammar("standard"))
     print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
+    if args.driver_only:
+        _ceiling(space, args.driver_iterations)
+        return
     pools: dict[str, Any] = {"serial": SerialExecutor(), "process": ProcessPool(args.jobs)}
     if not args.skip_ray:
         pools["ray"] = RayExecutor(args.jobs)
@@ -166,19 +209,7 @@ def main() -> None:
     for pool in pools.values():
         pool.shutdown()
 
-    print("\n## the driver's ceiling (synthetic reward, nothing simulated)")
-    print(
-        "| backend | evaluations | driver s/eval (mean) | late-run s/eval | "
-        f"workers kept busy at {PAPER_EVAL_CPU_S} s/eval (mean / late) |"
-    )
-    print("|---|---|---|---|---|")
-    for algo, iters in zip(("random", "mcts", "ghs"), args.driver_iterations, strict=True):
-        mean, n, late = driver_cost(space, algo, iters)
-        print(
-            f"| {algo} | {n} | {mean:.4f} | {late:.4f} | "
-            f"{PAPER_EVAL_CPU_S / mean:,.0f} / {PAPER_EVAL_CPU_S / late:,.0f} |"
-        )
-    print(f"\nload average at end: {os.getloadavg()[0]:.1f}")
+    _ceiling(space, args.driver_iterations)
 
 
 if __name__ == "__main__":

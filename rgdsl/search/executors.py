@@ -108,7 +108,6 @@ class _Worker:
     process: Any
     conn: Connection
     task: _Task | None = None
-    aborted: bool = False
 
 
 @dataclass
@@ -281,7 +280,6 @@ class ProcessPool(Executor):
                 return
         for w in workers:
             if w.task is not None and w.task.future is fut:
-                w.aborted = True
                 self._started.pop(fut, None)
                 w.task = None  # its future stays as the driver left it
                 with contextlib.suppress(ProcessLookupError):
@@ -313,9 +311,7 @@ def _stop_workers(workers: list[_Worker], *, kill: bool) -> None:
         w.process.join(timeout=None if not kill else 10)
         w.conn.close()
         if w.task is not None and not w.task.future.done():
-            w.task.future.cancel() or w.task.future.set_exception(
-                WorkerDied("the pool was shut down")
-            )
+            w.task.future.set_exception(WorkerDied("the pool was shut down"))
 
 
 def _worker_main(conn: Connection, parent: int) -> None:
