@@ -89,9 +89,9 @@ def _design_dots(path: str, steps: bool, grammar_arg: str | None, force: bool) -
     design = load_design(path)
     if not steps:
         return [design_to_dot(design.graph, title=Path(path).name)]
-    from rgdsl.cli.cmd_derive import load_grammar_arg
+    from rgdsl.cli.grammar_lookup import grammar_of_design
 
-    g = load_grammar_arg(grammar_arg or design.derivation.grammar_name)
+    g = grammar_of_design(design, grammar_arg)
     load_design(path, g, force=force)  # the derivation must replay to this very design
     return list(derivation_to_dots(g, list(design.derivation.steps)))
 

@@ -150,9 +150,17 @@ def _provenance(obj: dict, where: str) -> None:
 def check_derivation(data: dict) -> None:
     """The ``grammar`` and ``derivation`` sections."""
     grammar = _object(data.get("grammar"), "grammar")
-    _keys(grammar, "grammar", ("name", "hash"), ())
+    # ``source`` (version 2): where the grammar was read from; version 1 files lack it
+    version = data.get("version")
+    optional = ("source",) if type(version) is int and version >= 2 else ()
+    _keys(grammar, "grammar", ("name", "hash"), optional)
     _string(grammar["name"], "grammar.name")
     _string(grammar["hash"], "grammar.hash")
+    if "source" in grammar:
+        source = _object(grammar["source"], "grammar.source")
+        _keys(source, "grammar.source", ("path", "sha256"), ())
+        _string(source["path"], "grammar.source.path")
+        _string(source["sha256"], "grammar.source.sha256")
     steps = _list(data.get("derivation"), "derivation", MAX_DERIVATION_STEPS)
     for i, step in enumerate(steps):
         where = f"derivation[{i}]"

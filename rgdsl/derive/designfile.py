@@ -9,6 +9,7 @@ yields the recorded design, so a hand-edited or stale file is caught.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -28,28 +29,55 @@ from rgdsl.diag import DeriveError, DesignFileError
 
 __all__ = [
     "FORMAT",
+    "READABLE_VERSIONS",
     "VERSION",
     "Design",
+    "GrammarSource",
     "design_to_dict",
     "graph_from_dict",
     "graph_to_dict",
     "load_design",
     "save_design",
+    "source_of",
 ]
 
 FORMAT = "rgdsl-design"
-VERSION = 1
+#: Version 2 added ``grammar.source`` (where the grammar was read from); 1 still reads.
+VERSION = 2
+READABLE_VERSIONS = (1, 2)
+
+
+@dataclass(frozen=True)
+class GrammarSource:
+    """Where the grammar of a design was read from when the design was written.
+
+    ``path`` is absolute; ``sha256`` is the digest of the file's text as read, so a reader can
+    tell the very file from a later edit of it before compiling anything. A design derived
+    from one's own grammar can then be replayed without naming it again.
+    """
+
+    path: str
+    sha256: str
 
 
 @dataclass(frozen=True)
 class Design:
-    """A loaded design file."""
+    """A loaded design file (``grammar_source`` is ``None`` in version 1 files)."""
 
     path: str
     derivation: Derivation
     graph: nx.MultiDiGraph
     complete: bool
     design_hash: str
+    grammar_source: GrammarSource | None = None
+
+
+def source_of(grammar: Grammar) -> GrammarSource | None:
+    """The grammar's file and text digest, when it was read from a file."""
+    if grammar.source_path is None or grammar.source_text is None:
+        return None
+    digest = hashlib.sha256(grammar.source_text.encode("utf-8")).hexdigest()
+    return GrammarSource(str(Path(grammar.source_path).resolve()), digest)
 
 
 def _plain(x: Any) -> Any:
@@ -112,10 +140,14 @@ def graph_from_dict(data: dict) -> nx.MultiDiGraph:
 
 def design_to_dict(grammar: Grammar, derivation: Derivation, G: nx.MultiDiGraph) -> dict:
     """The whole file's content."""
+    section: dict[str, Any] = {"name": derivation.grammar_name, "hash": derivation.grammar_hash}
+    source = source_of(grammar)
+    if source is not None:
+        section["source"] = {"path": source.path, "sha256": source.sha256}
     return {
         "format": FORMAT,
         "version": VERSION,
-        "grammar": {"name": derivation.grammar_name, "hash": derivation.grammar_hash},
+        "grammar": section,
         "derivation": [{"rule": s.rule, "match": s.match} for s in derivation.steps],
         "complete": is_complete(G),
         "design_hash": canonical_hash(G),
@@ -189,11 +221,12 @@ def _read(path: str) -> dict:
             f'not an rgdsl design file (expected "format": {FORMAT!r})',
             "Pass a file written by `rgc derive -o FILE`",
         )
-    if data.get("version") != VERSION:
+    version = data.get("version")
+    if type(version) is not int or version not in READABLE_VERSIONS:
         raise _fail(
             path,
-            f"design file version {_shown(data.get('version'))} is not supported (this rgdsl "
-            f"reads version {VERSION})",
+            f"design file version {_shown(version)} is not supported (this rgdsl "
+            f"reads versions {', '.join(map(str, READABLE_VERSIONS))})",
             "Re-derive it with this rgdsl, or use the rgdsl version that wrote it",
         )
     try:
@@ -290,4 +323,6 @@ def load_design(
             "the design is partial (it still has nonterminals), but a complete design is needed",
             "Derive it further until `rgc derive` reports it complete",
         )
-    return Design(p, derivation, G, complete, design_hash)
+    source = data["grammar"].get("source")
+    grammar_source = GrammarSource(source["path"], source["sha256"]) if source else None
+    return Design(p, derivation, G, complete, design_hash, grammar_source)

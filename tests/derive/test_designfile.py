@@ -9,7 +9,7 @@ import pytest
 from derive_fixtures import FROZEN_LAKE
 
 from rgdsl.derive import canonical_hash, ordered_edges, replay, replay_indices
-from rgdsl.derive.designfile import load_design, save_design
+from rgdsl.derive.designfile import load_design, save_design, source_of
 from rgdsl.diag import DesignFileError
 
 
@@ -40,8 +40,12 @@ def test_round_trip_with_grammar_replays_the_derivation(saved: Path, standard) -
 
 def test_file_records_format_version_grammar_and_steps(saved: Path, standard) -> None:
     data = json.loads(saved.read_text())
-    assert (data["format"], data["version"]) == ("rgdsl-design", 1)
-    assert data["grammar"] == {"name": "standard", "hash": standard.content_hash}
+    assert (data["format"], data["version"]) == ("rgdsl-design", 2)
+    assert (data["grammar"]["name"], data["grammar"]["hash"]) == ("standard", standard.content_hash)
+    source = source_of(standard)  # None for a grammar built in Python, not read from a file
+    assert data["grammar"].get("source") == (
+        source and {"path": source.path, "sha256": source.sha256}
+    )
     assert data["derivation"][0] == {"rule": "make_robot", "match": 0}
 
 
