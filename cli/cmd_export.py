@@ -88,7 +88,7 @@ def export(
     robot, graph = _robot_and_graph(design)
     terrain = None if robot_only else load_terrain(terrain_name)
     if not allow_invalid:
-        invalid = check_design(robot)
+        invalid = check_design(robot, graph=graph)
         if invalid is not None:
             raise invalid
     xml = to_xml_string(robot, terrain, placement=placement)  # type: ignore[arg-type]

@@ -115,6 +115,11 @@ def _control_array(rows: list, path: Path) -> np.ndarray:
 @click.option("--width", type=click.IntRange(16, 8192), default=640, show_default=True)
 @click.option("--height", type=click.IntRange(16, 8192), default=480, show_default=True)
 @click.option("--fps", type=click.IntRange(1, 240), default=30, show_default=True)
+@click.option(
+    "--allow-invalid",
+    is_flag=True,
+    help="Render even if the design self-collides, with the colliding links in red.",
+)
 def render(
     design: Path,
     terrain_name: str,
@@ -125,6 +130,7 @@ def render(
     width: int,
     height: int,
     fps: int,
+    allow_invalid: bool,
 ) -> None:
     """Render DESIGN (a design .json) offscreen to an image and optionally a video."""
     from rgdsl.cli.paths import atomic_output, check_output
@@ -135,11 +141,11 @@ def render(
     if video is not None:
         check_output(video, "--video", suffixes=(".gif", ".mp4"))
     select_gl_backend()
-    from rgdsl.envs import load_robot
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import compile_model
     from rgdsl.mjcf.render import (
         RenderConfig,
+        highlight_links,
         render_rollout,
         render_still,
         write_image,
@@ -148,8 +154,23 @@ def render(
     from rgdsl.terrain import load_terrain
 
     silence_mujoco_warnings()  # no MUJOCO_LOG.TXT in the working directory
-    robot = load_robot(design)
-    model = compile_model(robot, load_terrain(terrain_name))
+    from rgdsl.derive.designfile import load_design
+    from rgdsl.mjcf.compile import check_design, describe_link
+    from rgdsl.robot.build import build_robot
+
+    graph = load_design(design, require_complete=True).graph
+    robot = build_robot(graph)
+    invalid = check_design(robot, graph=graph)
+    if invalid is not None and not allow_invalid:
+        raise invalid
+    model = compile_model(robot, load_terrain(terrain_name), validate=False)
+    if invalid is not None:
+        highlight_links(model, sorted({i for pair in invalid.pairs for i in pair}))
+        shown = ", ".join(
+            f"{describe_link(robot, a, graph)} with {describe_link(robot, b, graph)}"
+            for a, b in invalid.pairs
+        )
+        click.echo(f"note: the design collides with itself, shown in red: {shown}", err=True)
     config = RenderConfig(width=width, height=height, fps=fps)
     controls, interval = None, 16
     if video is not None:  # every input checked before the first picture is written

@@ -399,7 +399,8 @@ def evaluate(
     design = _complete_design(design)
     try:  # the robot alone: whatever fails here is this design's own doing
         robot = _robot_of(design)
-        invalid = check_design(robot, config=actuators)
+        graph = None if design is robot else design  # names links by rule and type
+        invalid = check_design(robot, config=actuators, graph=graph)
         reason = invalid.reason if invalid is not None else ""
     except (DeriveError, MjcfCompileError) as err:
         reason = _refusal(err)

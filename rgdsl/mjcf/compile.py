@@ -9,7 +9,7 @@ lists the colliding link pairs, :func:`check_design` returns an :class:`InvalidD
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
@@ -29,6 +29,7 @@ __all__ = [
     "check_self_collision",
     "compile_model",
     "compile_spec",
+    "describe_link",
     "self_contacts",
 ]
 
@@ -104,27 +105,53 @@ def _geom_name(model: mujoco.MjModel, geom: int) -> str:
     return mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, geom) or ""
 
 
-def _invalid(robot: Robot, pairs: list[tuple[int, int]]) -> InvalidDesign | None:
+def describe_link(robot: Robot, index: int, graph: Any = None) -> str:
+    """``link 15 (long_limb_link, created by rule 'make_body_with_legs')``: how a user finds it.
+
+    Every link's symbol is usually just ``link``, so the component type and the rule that
+    created the link's design node say which part of the grammar it is. They come from the
+    design graph's node provenance; without a graph only the symbol is known.
+    """
+    link = robot.links[index]
+    attrs = graph.nodes[link.node] if graph is not None and link.node in graph else {}
+    type_name = getattr(attrs.get("label"), "type_name", None)
+    rule = attrs.get("rule")
+    parts = [type_name or link.symbol]
+    if rule:
+        parts.append(f"created by rule {rule!r}")
+    elif graph is not None:
+        parts.append("the start node")
+    if link.mirrored:
+        parts.append("mirrored")
+    return f"link {index} ({', '.join(parts)})"
+
+
+def _invalid(robot: Robot, pairs: list[tuple[int, int]], graph: Any = None) -> InvalidDesign | None:
     if not pairs:
         return None
     shown = ", ".join(
-        f"link {a} ({robot.links[a].symbol}) with link {b} ({robot.links[b].symbol})"
+        f"{describe_link(robot, a, graph)} with {describe_link(robot, b, graph)}"
         for a, b in pairs[:4]
     )
     more = f" and {len(pairs) - 4} more pairs" if len(pairs) > 4 else ""
     return InvalidDesign(
         f"the design collides with itself at its start pose: {shown}{more}. The original "
         f"rejects such designs before simulating them; change the joint rotations or link "
-        f"lengths.",
+        f"lengths (to look at it anyway: rgc render --allow-invalid, which colours the "
+        f"colliding links red, or rgc export --allow-invalid).",
         tuple(pairs),
     )
 
 
 def check_design(
-    robot: Robot, *, config: ActuatorConfig = ActuatorConfig()
+    robot: Robot, *, config: ActuatorConfig = ActuatorConfig(), graph: Any = None
 ) -> InvalidDesign | None:
-    """Why ``robot`` must not be simulated, or ``None`` when it may be."""
-    return _invalid(robot, check_self_collision(robot, config=config))
+    """Why ``robot`` must not be simulated, or ``None`` when it may be.
+
+    ``graph``, the design graph the robot was built from, lets the reason name each link by
+    its component type and the rule that made it.
+    """
+    return _invalid(robot, check_self_collision(robot, config=config), graph)
 
 
 def compile_model(

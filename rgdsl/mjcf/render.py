@@ -31,6 +31,7 @@ __all__ = [
     "GL_BACKENDS",
     "RenderConfig",
     "RenderUnavailable",
+    "highlight_links",
     "render_rollout",
     "render_still",
     "select_gl_backend",
@@ -154,6 +155,22 @@ def fitted_distance(model: mujoco.MjModel, data: mujoco.MjData, config: RenderCo
     half_fovy = np.radians(model.vis.global_.fovy) / 2.0
     half_fov = min(half_fovy, np.arctan(np.tan(half_fovy) * config.width / config.height))
     return max(MIN_DISTANCE_M, 1.15 * float(reach.max()) / float(np.sin(half_fov)))
+
+
+#: Colour of the links a render highlights (the self-colliding ones): a red no default has.
+HIGHLIGHT_RGBA = (0.9, 0.1, 0.1, 1.0)
+
+
+def highlight_links(model: mujoco.MjModel, links: Sequence[int]) -> None:
+    """Colour the geoms of robot ``links`` (link indices) red in ``model``, in place."""
+    import mujoco
+
+    from rgdsl.mjcf import names
+
+    for index in links:
+        geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, names.geom_name(index))
+        if geom >= 0:
+            model.geom_rgba[geom] = HIGHLIGHT_RGBA
 
 
 def _camera(model: mujoco.MjModel, config: RenderConfig, data: mujoco.MjData) -> mujoco.MjvCamera:
