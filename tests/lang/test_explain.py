@@ -12,22 +12,38 @@ import pytest
 from click.testing import CliRunner
 from rgdsl.cli.main import main
 
+from rgdsl.diag import TerrainError
 from rgdsl.lang import dot_import
 from rgdsl.lang.codes import CODES
 from rgdsl.lang.compile import compile_bytes, compile_source, read_source
 from rgdsl.lang.dot_import import import_dot
 from rgdsl.lang.explain import all_pages, page
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, MAX_SYNTAX_ERRORS
+from rgdsl.terrain import format as terrain_format
 
 #: the DOT importer's codes, from the table in its docstring (the codes.py table is the
 #: front end's; both are every code the language can emit)
 DOT_CODES = set(re.findall(r"^(RG1[56]\d)\s+(?:error|warning|note)\b", dot_import.__doc__, re.M))
-ALL_CODES = sorted(set(CODES) | DOT_CODES)
+#: the terrain reader's codes (rgc explain covers every stage's diagnostics)
+TERRAIN_CODES = {
+    terrain_format.CODE_SYNTAX,
+    terrain_format.CODE_UNKNOWN,
+    terrain_format.CODE_MISSING,
+    terrain_format.CODE_TYPE,
+    terrain_format.CODE_VALUE,
+}
+ALL_CODES = sorted(set(CODES) | DOT_CODES | TERRAIN_CODES)
 PAGES = all_pages()
-CHECKED = {"rg", "dot", "rg-bytes"}
+CHECKED = {"rg", "dot", "rg-bytes", "toml"}
 
 
 def codes_of(lang: str, source: str) -> list[str]:
+    if lang == "toml":
+        try:
+            terrain_format.parse_terrain(source, path="example.toml")
+        except TerrainError as err:
+            return [d.code for d in err.diagnostics]
+        return []
     if lang == "dot":
         return [d.code for d in import_dot(source, path="example.dot")[1]]
     if lang == "rg-bytes":
@@ -88,7 +104,7 @@ def test_every_page_belongs_to_a_code() -> None:
 @pytest.mark.parametrize("code", sorted(set(PAGES) - GENERATED))
 def test_the_bad_example_produces_exactly_its_code(code: str) -> None:
     examples = [e for e in PAGES[code].examples if e.lang in CHECKED]
-    assert examples, f"{code}: no checked example (```rg, ```dot or ```rg-bytes)"
+    assert examples, f"{code}: no checked example (```rg, ```dot, ```rg-bytes or ```toml)"
     also = _ALSO.search(PAGES[code].text)
     expected = {code, *(also.group(1).split(", ") if also else ())}
     for example in examples:
