@@ -1,6 +1,7 @@
 """How far one search driver scales: throughput, executor overhead, the driver's ceiling.
 
     .venv/bin/python benchmarks/bench_scale.py [--evals 8] [--jobs 2] [--skip-ray]
+    .venv/bin/python benchmarks/bench_scale.py --driver-only --ghs-jobs 128 512
 
 1. Quick-profile evaluations per hour (random search of the standard grammar on flat
    ground, one MuJoCo thread per evaluation) for serial, the process pool and Ray, each in
@@ -10,7 +11,8 @@
 3. The driver's ceiling: what the driver itself spends per evaluation (proposing, learning,
    committing to the store) for each backend, with a synthetic reward so that nothing is
    simulated, against one paper-profile evaluation (70.6 CPU-s, docs/evaluation.md): how many
-   workers one driver keeps busy.
+   workers one driver keeps busy. ``--ghs-jobs J I`` adds GHS with ``-j J`` (one design
+   phase of J proposals, one learning phase per J outcomes) over ``I`` iterations.
 
 The machine may be shared: the figures are wall-clock and say so.
 """
@@ -97,10 +99,13 @@ def overhead_ms(executor: Any, space: Any, n: int = 100) -> float:
     return (time.perf_counter() - start) / n * 1000
 
 
-def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, float, float, float]:
-    """Seconds the driver spends per evaluation (all of it: the evaluator is trivial): mean,
-    count, late-run mean, and of the mean the backend's propose (design) and observe
-    (learning) parts."""
+def driver_cost(
+    space: Any, algo: str, iterations: int, jobs: int = 1
+) -> tuple[float, int, float, float, float]:
+    """Seconds the driver spends per evaluation (all of it: the evaluator is trivial), with
+    ``jobs`` evaluations per batch (run one after another in the driver): mean, count,
+    late-run mean, and of the mean the backend's propose (design) and observe (learning)
+    parts."""
     cls = get_backend(algo)
     options = {"num_iterations": iterations} if algo == "ghs" else {}
     backend = cls(space, cls.config_from_dict(options), seed=0)
@@ -125,7 +130,7 @@ def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, flo
         last[0] = now
 
     with tempfile.TemporaryDirectory() as tmp:
-        store, _ = Store.open_or_create(Path(tmp) / "s.sqlite", _meta(backend, 1))
+        store, _ = Store.open_or_create(Path(tmp) / "s.sqlite", _meta(backend, jobs))
         start = time.perf_counter()
         last[0] = start
         run_search(
@@ -135,7 +140,7 @@ def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, flo
             store,
             iterations=iterations,
             seed=0,
-            workers=1,
+            workers=jobs,
             executor=SerialExecutor(),
             progress=tick,
         )
@@ -143,23 +148,27 @@ def driver_cost(space: Any, algo: str, iterations: int) -> tuple[float, int, flo
         n = store.count_evaluations()
         store.close()
     tail = times[-max(1, len(times) // 4) :]  # the late run (GHS: mostly greedy walks)
-    return wall / n, n, sum(tail) / len(tail), spent["propose"] / n, spent["observe"] / n
+    late = sum(tail) / (len(tail) * jobs)  # progress ticks once per batch
+    return wall / n, n, late, spent["propose"] / n, spent["observe"] / n
 
 
-def _ceiling(space: Any, iterations: tuple[int, int, int]) -> None:
+def _ceiling(space: Any, iterations: tuple[int, int, int], ghs_jobs: list[tuple[int, int]]) -> None:
     print("\n## the driver's ceiling (synthetic reward, nothing simulated)")
     print(
-        "| backend | evaluations | driver s/eval (mean) | of which design / learning | "
+        "| backend | -j | evaluations | driver s/eval (mean) | of which design / learning | "
         f"late-run s/eval | workers kept busy at {PAPER_EVAL_CPU_S} s/eval (mean / late) |"
     )
-    print("|---|---|---|---|---|---|")
-    for algo, iters in zip(("random", "mcts", "ghs"), iterations, strict=True):
+    print("|---|---|---|---|---|---|---|")
+    runs = [(a, i, 1) for a, i in zip(("random", "mcts"), iterations, strict=False)]
+    runs += [("ghs", iterations[2], 1)] + [("ghs", i, j) for j, i in ghs_jobs]
+    for algo, iters, jobs in runs:
         if iters <= 0:
             continue
-        mean, n, late, design, learn = driver_cost(space, algo, iters)
+        mean, n, late, design, learn = driver_cost(space, algo, iters, jobs)
         print(
-            f"| {algo} | {n} | {mean:.4f} | {design:.4f} / {learn:.4f} | {late:.4f} | "
-            f"{PAPER_EVAL_CPU_S / mean:,.0f} / {PAPER_EVAL_CPU_S / late:,.0f} |"
+            f"| {algo} | {jobs} | {n} | {mean:.4f} | {design:.4f} / {learn:.4f} | {late:.4f} | "
+            f"{PAPER_EVAL_CPU_S / mean:,.0f} / {PAPER_EVAL_CPU_S / late:,.0f} |",
+            flush=True,
         )
     print(f"\nload average at end: {os.getloadavg()[0]:.1f}")
 
@@ -177,6 +186,15 @@ def main() -> None:
         metavar=("RANDOM", "MCTS", "GHS"),
         help="iterations of each backend for the driver's ceiling (0 skips one)",
     )
+    ap.add_argument(
+        "--ghs-jobs",
+        type=int,
+        nargs=2,
+        action="append",
+        default=[],
+        metavar=("JOBS", "ITERATIONS"),
+        help="also measure GHS's driver with -j JOBS over ITERATIONS (repeatable; e.g. 128 512)",
+    )
     ap.add_argument("--driver-only", action="store_true", help="only the driver's ceiling")
     args = ap.parse_args()
     os.environ.pop("RAY_ADDRESS", None)  # a local Ray instance, not somebody's cluster
@@ -184,7 +202,7 @@ def main() -> None:
     print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
     if args.driver_only:
-        _ceiling(space, args.driver_iterations)
+        _ceiling(space, args.driver_iterations, args.ghs_jobs)
         return
     pools: dict[str, Any] = {"serial": SerialExecutor(), "process": ProcessPool(args.jobs)}
     if not args.skip_ray:
@@ -209,7 +227,7 @@ def main() -> None:
     for pool in pools.values():
         pool.shutdown()
 
-    _ceiling(space, args.driver_iterations)
+    _ceiling(space, args.driver_iterations, args.ghs_jobs)
 
 
 if __name__ == "__main__":

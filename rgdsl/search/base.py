@@ -164,6 +164,13 @@ class SearchBackend(ABC):
         """Live figures for the progress display (GHS: the current ε)."""
         return {}
 
+    def plan(self, workers: int) -> None:
+        """Told by the driver before it starts: ``workers`` evaluations are kept in flight
+        (``-j``). A backend that designs several proposals more cheaply together than one at a
+        time (GHS) can size its design and learning phases by it; by default it changes
+        nothing."""
+        return None
+
     def can_propose(self, iterations: int, in_flight: int) -> bool:
         """Whether another proposal may go out while ``in_flight`` are unanswered, in a run
         of ``iterations`` iterations. By default each proposal may end an iteration, so no
@@ -361,6 +368,7 @@ class _Driver:
         self.simulated = 0
         self.exhausted = False
         self.best: tuple[float, tuple[int, ...]] | None = None
+        backend.plan(batch)
         ckpt = store.last_checkpoint()
         if ckpt is not None:
             if ckpt.backend != backend.name:

@@ -31,6 +31,27 @@ Differences from the original, on purpose:
 - A design the evaluator rejects (self-collision) is scored −2 by step 4 rather than
   regenerated before evaluation (the evaluator sits outside search).
 
+With ``-j N`` (:meth:`GHSSearch.plan`), N > 1, one design phase proposes N designs and
+one learning phase follows every N outcomes, so the driver's cost per evaluation falls about
+N-fold and one driver keeps many workers busy (docs/search.md, "Parallelism and scale-out"):
+
+- Design: ε and ε_sample are those of the phase's first iteration. Each of the N slots draws
+  ε_sample as in step 1: an *exploring* slot takes one walk of its own; the *exploiting* slots
+  share ``max(K, WALKS_PER_PROPOSAL · m)`` walks (``m`` of them) and take the ``m`` best
+  distinct candidates by predicted ``V``. All walks of the phase advance in lockstep (one
+  forward pass per round). A design already taken by the phase is not proposed again: its
+  slot walks again, up to ``DISTINCT_ROUNDS`` more rounds, then once with ε = 1 (greedy
+  walks from one network converge on few designs; a repeat would teach little), and only
+  then repeats a design. A proposal's ``epsilon`` is the one its walk used.
+  The N designs wait in a queue (checkpointed) and go out as the driver asks for them, so in
+  ``--async`` mode a proposal may come from a network up to N outcomes old.
+- Learning: every outcome updates V̂ and the pool at once (step 4); step 5's ``opt_iter``
+  Adam steps run once every N outcomes, so ``opt_iter`` counts steps per *batch* of N
+  evaluations (per iteration only at ``-j 1``). A training record's ``loss`` is the latest
+  learning phase's.
+
+``-j 1`` is the algorithm above, unchanged.
+
 Numerics are float64 by default, like the original
 (``torch.set_default_dtype(float64)``); ``dtype="float32"`` is about twice as fast. torch uses
 ``num_threads`` threads (the original: 1), which also keeps runs reproducible.
@@ -46,7 +67,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from rgdsl.diag import ConfigError
+from rgdsl.diag import ConfigError, DeriveError
 from rgdsl.search import checkpoint as ck
 from rgdsl.search.base import Outcome, Proposal, SearchBackend
 from rgdsl.search.ghs.gnn import ValueNet, pad_batch
@@ -55,6 +76,13 @@ from rgdsl.settings import bounded, check_bounds
 from rgdsl.store import TrainingRecord
 
 __all__ = ["GHSConfig", "GHSSearch", "epsilon_schedule"]
+
+#: with -j N, the exploiting slots of a design phase share this many walks each (at least K)
+WALKS_PER_PROPOSAL = 2
+#: with -j N, rounds of walks a slot gets to find a design the phase has not already taken
+DISTINCT_ROUNDS = 3
+#: at most this many graphs per forward pass (a -j 128 design phase scores ~10^5 at once)
+FORWARD_CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -129,6 +157,17 @@ class GHSSearch(SearchBackend):
         self._values: dict[str, float] = {}  # V under the current weights (cleared on training)
         self.invalid_candidates = 0
         self._pending = 0
+        self.workers = 1  # -j: proposals per design phase, outcomes per learning phase
+        self._queue: deque[tuple[DesignState, dict[str, Any]]] = deque()  # designed, not out
+        self._unlearned = 0  # outcomes since the last learning phase
+        self._last_loss = 0.0
+
+    def plan(self, workers: int) -> None:
+        """Design ``workers`` proposals per design phase and learn once per ``workers``
+        outcomes (module docstring); ``workers=1`` is the paper's algorithm."""
+        if workers < 1:
+            raise ConfigError(f"GHS needs at least one worker, not {workers}")
+        self.workers = workers
 
     # -- schedule and value function ----------------------------------------------------
 
@@ -158,6 +197,13 @@ class GHSSearch(SearchBackend):
     def _forward(
         self, items: list[tuple[str, DesignState | None, tuple[int, ...]]]
     ) -> torch.Tensor:
+        if len(items) > FORWARD_CHUNK:  # bounded memory; only -j N phases get this big
+            return torch.cat(
+                [
+                    self._forward(items[at : at + FORWARD_CHUNK])
+                    for at in range(0, len(items), FORWARD_CHUNK)
+                ]
+            )
         graphs = [self._feature(k, s, r) for k, s, r in items]
         x, adj, mask = pad_batch(graphs, self.dtype)
         return self.model(x, adj, mask)[0]
@@ -178,6 +224,11 @@ class GHSSearch(SearchBackend):
         """``n`` ε-greedy derivations (all their states), walked in lockstep so that one step's
         greedy choices for every walk are scored in ONE forward pass. A walk that ends
         incomplete starts again, at most ``max_candidate_tries`` times."""
+        return [d for d in self._walks(eps, n) if d is not None]
+
+    def _walks(self, eps: float, n: int) -> list[list[DesignState] | None]:
+        """:meth:`_candidates` with ``None`` where a walk never finished (walk ``w`` stays at
+        position ``w``, so a -j N design phase knows which slot each candidate is for)."""
         cfg, space = self.config, self.space
         walks = [[space.initial()] for _ in range(n)]
         tries = [0] * n
@@ -216,7 +267,7 @@ class GHSSearch(SearchBackend):
                     walks[w].append(nexts[best])
                     at += len(nexts)
             active = going
-        return [d for d in done if d is not None]
+        return done
 
     def _finishable(self, state: DesignState) -> bool:
         if not self.config.prune_unfinishable:
@@ -249,6 +300,14 @@ class GHSSearch(SearchBackend):
 
     def propose(self) -> Proposal | None:
         # with -j N, N proposals are in flight: they are iterations done, done+1, ...
+        if self.workers > 1:
+            if not self._queue:
+                self._queue.extend(self._design(self.workers))
+            if not self._queue:
+                return None
+            state, info = self._queue.popleft()
+            self._pending += 1
+            return Proposal(state, self.iterations_done + self._pending - 1, info)
         iteration = self.iterations_done + self._pending
         eps, eps_sample = self.epsilons(iteration)
         n = 1 if self.rng.random() < eps_sample else self.config.num_samples
@@ -268,6 +327,62 @@ class GHSSearch(SearchBackend):
         self._pending += 1
         return Proposal(chosen[-1], iteration, info)
 
+    def _design(self, m: int) -> list[tuple[DesignState, dict[str, Any]]]:
+        """One design phase for ``m`` proposals (module docstring), in slot order."""
+        eps, eps_sample = self.epsilons(self.iterations_done + self._pending)
+        exploring = [self.rng.random() < eps_sample for _ in range(m)]
+        chosen: dict[int, tuple[list[DesignState], float, int, float]] = {}
+        taken: set[str] = set()
+        fallback: dict[int, tuple[list[DesignState], float, int, float]] = {}
+        for rnd in range(2 + DISTINCT_ROUNDS):
+            if rnd == 1 + DISTINCT_ROUNDS:  # greedy walks keep finding taken designs
+                eps = 1.0
+            explore = [j for j in range(m) if j not in chosen and exploring[j]]
+            exploit = [j for j in range(m) if j not in chosen and not exploring[j]]
+            if not explore and not exploit:
+                break
+            shared = max(self.config.num_samples, WALKS_PER_PROPOSAL * len(exploit))
+            walks = self._walks(eps, len(explore) + (shared if exploit else 0))
+            done = [w for w in walks if w is not None]
+            if not done:
+                break
+            values = dict(
+                zip((id(w) for w in done), self.predict([w[-1] for w in done]), strict=True)
+            )
+            for j, walk in zip(explore, walks, strict=False):
+                if walk is None:
+                    continue
+                fallback.setdefault(j, (walk, values[id(walk)], 1, eps))
+                if walk[-1].key not in taken:
+                    taken.add(walk[-1].key)
+                    chosen[j] = (walk, values[id(walk)], 1, eps)
+            pool = [w for w in walks[len(explore) :] if w is not None]
+            ranked = sorted(range(len(pool)), key=lambda i: -values[id(pool[i])])  # stable
+            free = iter(ranked)
+            for j in exploit:
+                if pool:
+                    best = pool[ranked[0]]
+                    fallback.setdefault(j, (best, values[id(best)], shared, eps))
+                for i in free:
+                    if pool[i][-1].key not in taken:
+                        taken.add(pool[i][-1].key)
+                        chosen[j] = (pool[i], values[id(pool[i])], shared, eps)
+                        break
+        chosen = {**{j: c for j, c in fallback.items() if j not in chosen}, **chosen}
+        out = []
+        for j in sorted(chosen):
+            walk, predicted, n, used = chosen[j]
+            info = {
+                "epsilon": used,
+                "epsilon_sample": eps_sample,
+                "candidates": n,
+                "predicted": predicted,
+                "designed_together": m,
+                "_trajectory": [(s.key, s.rules) for s in walk],
+            }
+            out.append((walk[-1], info))
+        return out
+
     # -- evaluation and learning phases -------------------------------------------------
 
     def observe(self, proposal: Proposal, outcome: Outcome) -> TrainingRecord:
@@ -280,11 +395,14 @@ class GHSSearch(SearchBackend):
                 self.vhat[key] = reward
             else:
                 self.vhat[key] = max(self.vhat[key], reward)
-        loss = self.train()
+        self._unlearned += 1
+        if self._unlearned >= self.workers:  # -j N: one learning phase per N outcomes
+            self._last_loss = self.train()
+            self._unlearned = 0
         self.iterations_done += 1
         return TrainingRecord(
             iteration=proposal.iteration,
-            loss=loss,
+            loss=self._last_loss,
             prediction_error=abs(proposal.info["predicted"] - reward),
             epsilon=proposal.info["epsilon"],
         )
@@ -331,6 +449,13 @@ class GHSSearch(SearchBackend):
             "vhat": self.vhat,
             "pool": [[key, list(rules)] for key, rules in self.pool],
             "invalid_candidates": self.invalid_candidates,
+            # -j N only (a -j 1 checkpoint has the same fields, always empty and 0)
+            "queue": [
+                {"rules": list(state.rules), **{k: info[k] for k in _QUEUED}}
+                for state, info in self._queue
+            ],
+            "unlearned": self._unlearned,
+            "last_loss": self._last_loss,
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -360,6 +485,13 @@ class GHSSearch(SearchBackend):
         invalid = ck.as_int(
             ck.field(state, "invalid_candidates", "state"), "state.invalid_candidates", low=0
         )
+        # absent from checkpoints written before -j N designed together: nothing queued
+        queue = [
+            self._queued(item, f"state.queue[{i}]", nrules)
+            for i, item in enumerate(ck.as_list(state.get("queue", []), "state.queue"))
+        ]
+        unlearned = ck.as_int(state.get("unlearned", 0), "state.unlearned", low=0)
+        last_loss = ck.as_float(state.get("last_loss", 0.0), "state.last_loss")
         try:
             self.model.load_state_dict(weights)
             self.optimizer.load_state_dict(optimizer)
@@ -368,7 +500,38 @@ class GHSSearch(SearchBackend):
         self.vhat = vhat
         self.pool = deque(pool, maxlen=self.config.states_pool_capacity)
         self.invalid_candidates = invalid
+        self._queue = deque(queue)
+        self._unlearned = unlearned
+        self._last_loss = last_loss
         self._values.clear()
+
+    def _queued(self, item: Any, where: str, nrules: int) -> tuple[DesignState, dict[str, Any]]:
+        """A designed proposal not yet sent out, rebuilt from its rules (its derivation's
+        states are the replays of the rules' prefixes)."""
+        item = ck.as_dict(item, where)
+        rules = tuple(
+            ck.as_int(r, f"{where}.rules[{j}]", low=0, high=nrules)
+            for j, r in enumerate(ck.as_list(ck.field(item, "rules", where), f"{where}.rules"))
+        )
+        try:
+            walk = [replay(self.space, rules[:k]) for k in range(len(rules) + 1)]
+        except DeriveError as err:  # rules this grammar cannot apply in this order
+            raise ck.CheckpointError(f"{where}.rules: not a derivation here ({err})") from None
+        if not self.space.is_complete(walk[-1]):
+            raise ck.CheckpointError(f"{where}.rules: not a complete design")
+        info: dict[str, Any] = {}
+        for k in _QUEUED:
+            value = ck.field(item, k, where)
+            if k in ("candidates", "designed_together"):
+                info[k] = ck.as_int(value, f"{where}.{k}", low=1)
+            else:
+                info[k] = ck.as_float(value, f"{where}.{k}", nonfinite=True)
+        info["_trajectory"] = [(s.key, s.rules) for s in walk]
+        return walk[-1], info
+
+
+#: a queued proposal's info fields, as checkpointed
+_QUEUED = ("epsilon", "epsilon_sample", "candidates", "predicted", "designed_together")
 
 
 def _array(tensor: torch.Tensor) -> dict[str, Any]:
