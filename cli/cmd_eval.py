@@ -186,6 +186,7 @@ def eval_cmd(
         )
     if result.valid:
         click.echo(f"reward      {result.reward:.4f}  (valid)")
+        click.echo(f"speed       {_speed(graph, terrain, result):+.3f} m/s forward  ({_scale()})")
     else:
         click.echo(f"reward      invalid: {result.reason}")
     click.echo(f"terrain     {result.terrain}  profile {profile}  seed {seed}")
@@ -201,6 +202,19 @@ def eval_cmd(
         with atomic_output(video, "--video") as temp:
             _write_video(graph, terrain, result, temp)
         click.echo(f"wrote {video}")
+
+
+def _speed(graph: Any, terrain: str, result: Any) -> float:
+    """The root's mean forward velocity in a replay of the episode (rgdsl.exec.speed)."""
+    from rgdsl.exec.evaluate import build_model
+    from rgdsl.exec.speed import forward_speed
+
+    model = build_model(graph, terrain, actuator=result.actuator)
+    return forward_speed(model, result.controls, result.control_interval)
+
+
+def _scale() -> str:
+    return "reward 4.00 = standing still, 6.00 = walking at 1 m/s"
 
 
 def _write_video(graph: Any, terrain: str, result: Any, path: Path) -> None:

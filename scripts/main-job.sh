@@ -13,4 +13,11 @@ mkdir -p out
 best=$(ls out/best/*.json | head -n 1)
 .venv/bin/rgc inspect "$best"
 .venv/bin/rgc render "$best" --terrain flat -o out/best.png || echo "(rendering skipped: no OpenGL backend)"
-echo "done: out/best/ (design files), out/curve.png (search curve), out/run.sqlite (every evaluation)"
+# The best design once more, with a video of its walk (without OpenGL: the numbers only).
+.venv/bin/rgc eval "$best" --terrain flat --profile quick --video out/best.gif >out/best-eval.txt \
+  || .venv/bin/rgc eval "$best" --terrain flat --profile quick >out/best-eval.txt
+cat out/best-eval.txt
+echo "done: out/best/ (design files), out/best.png and out/best.gif (the best design), out/curve.png (search curve), out/run.sqlite (every evaluation)"
+reward=$(awk '$1 == "reward" {print $2}' out/best-eval.txt)
+speed=$(awk '$1 == "speed" {print $2}' out/best-eval.txt)
+echo "The best design moves at ${speed} m/s (reward ${reward}; 4.00 = standing still, 6.00 = walking at 1 m/s)."
