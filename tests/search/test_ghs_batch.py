@@ -121,21 +121,23 @@ def test_an_interrupted_j4_search_resumes_exactly(
     assert [t.loss for t in store.iter_training()] == [t.loss for t in ref.iter_training()]
 
 
-def test_a_checkpoint_keeps_the_designs_not_yet_sent_out(space: ToySpace) -> None:
+def test_a_checkpoint_keeps_the_designs_not_yet_sent_out_and_the_unlearned_outcomes(
+    space: ToySpace,
+) -> None:
     a = _ghs(space, 4, seed=2)
     for p in [a.propose() for _ in range(4)]:
         a.observe(p, toy_reward(p.state))
-    first = a.propose()  # a new design phase: three designs wait in the queue
-    a._pending -= 1  # as if it had never gone out (a checkpoint has nothing in flight)
-    a._queue.appendleft((first.state, first.info))
+    for p in [a.propose() for _ in range(2)]:  # a run that ends mid-phase, as -n 6 does
+        a.observe(p, toy_reward(p.state))
+    state = json.loads(a.checkpoint())["state"]
+    assert (len(state["queue"]), state["unlearned"]) == (2, 2)
     b = _ghs(space, 4, seed=99)
     b.restore(a.checkpoint())
-    for _ in range(6):
+    for _ in range(8):
         pa, pb = a.propose(), b.propose()
-        assert (pa.state.key, pa.iteration) == (pb.state.key, pb.iteration)
-        assert pa.info == pb.info
-        a.observe(pa, toy_reward(pa.state))
-        b.observe(pb, toy_reward(pb.state))
+        assert (pa.state.key, pa.iteration, pa.info) == (pb.state.key, pb.iteration, pb.info)
+        ta, tb = a.observe(pa, toy_reward(pa.state)), b.observe(pb, toy_reward(pb.state))
+        assert ta == tb
 
 
 def test_a_queued_design_that_is_no_derivation_is_refused(space: ToySpace) -> None:
