@@ -64,6 +64,7 @@ class SimEvaluator:
         """What must match for stored results to be reused (threads do not change results)."""
         from rgdsl.exec.evaluate import resolve_config
         from rgdsl.mjcf.actuators import ActuatorConfig
+        from rgdsl.mjcf.constants import CONE, NOSLIP_ITERATIONS
         from rgdsl.terrain import load_terrain
 
         terrain = load_terrain(self.terrain)
@@ -77,6 +78,7 @@ class SimEvaluator:
             "terrain_hash": _terrain_hash(self.terrain),
             "mppi": config,
             "actuator": ActuatorConfig.of(self.actuator).to_dict(),
+            "contact": {"cone": CONE, "noslip_iterations": NOSLIP_ITERATIONS},
         }
 
 

@@ -19,14 +19,14 @@ TIMESTEP: float = 1.0 / 240.0
 GRAVITY: tuple[float, float, float] = (0.0, 0.0, -9.81)
 #: Sliding friction only, as Bullet's default contact (no torsional or rolling resistance).
 CONDIM: int = 3
-#: Friction cone and post-solve friction sweeps. Bullet's friction is a hard Coulomb limit
-#: along the sliding direction, solved by projected Gauss-Seidel (10 sweeps): a circular
-#: cone, no creep while sticking. MuJoCo's default pyramid caps |f1| + |f2| (up to 1/√2 of
-#: the circle diagonally) and its soft constraints creep; the elliptic cone is the Coulomb
-#: circle and the noslip sweeps remove the creep. Passive settling and the frozen lake's
-#: rewards depend on it (docs/fidelity.md).
-CONE: str = "elliptic"
-NOSLIP_ITERATIONS: int = 10
+#: Friction cone and post-solve friction sweeps. Bullet's friction is a hard Coulomb circle;
+#: MuJoCo's default pyramid caps |f1| + |f2| and its soft constraints let sticking contacts
+#: creep. The elliptic cone with 10 noslip sweeps is closer to Bullet, but with the default
+#: motor law it moved rewards by less than the seed noise and left the passive errors at
+#: 9-15 mm, while making each simulated step 1.5-10x dearer (docs/fidelity.md, "Friction").
+#: The pyramid is kept on cost; both values are part of a search's evaluator identity.
+CONE: str = "pyramidal"
+NOSLIP_ITERATIONS: int = 0
 TORSIONAL_FRICTION: float = 0.005
 ROLLING_FRICTION: float = 0.0001
 #: A self-contact counts as a penetration when its distance is below minus this (metres):

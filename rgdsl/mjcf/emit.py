@@ -12,8 +12,9 @@ The mapping from the original's Bullet robot (original-semantics §2.3, §3, §9
   then y-up → z-up), front (max x of the loose AABB) at x = 0, lowest point at z = 0.
 - **Mass.** length × density per link, Bullet's box-approximated capsule inertia, summed per
   body about its centre of mass (``explicitinertial``).
-- **Contacts.** condim 3, elliptic cones with noslip sweeps (hard Coulomb friction, as
-  Bullet's; :mod:`rgdsl.mjcf.constants`), no restitution. Robot–terrain friction is the
+- **Contacts.** condim 3, MuJoCo's pyramidal cone (the elliptic cone with noslip sweeps is
+  closer to Bullet's hard friction but costs 1.5-10x per step for no measured gain with the
+  default motor law; :mod:`rgdsl.mjcf.constants`), no restitution. Robot–terrain friction is the
   original's *product*
   ``terrain.friction × link.friction``: terrain geoms get that value and contact priority 1,
   so MuJoCo uses it instead of its default max. Self-collision follows MuJoCo's parent filter,

@@ -20,6 +20,31 @@ def test_two_actuator_models_give_two_store_identities() -> None:
     assert SimEvaluator("flat", "quick").identity() == bullet  # the default is recorded too
 
 
+def test_the_contact_model_is_part_of_the_store_identity(monkeypatch) -> None:
+    """Results simulated with another friction cone are never reused for this one."""
+    import rgdsl.mjcf.constants as constants
+    from rgdsl.cli.cmd_search import SimEvaluator
+
+    pyramid = SimEvaluator("flat", "quick").identity()
+    assert pyramid["contact"] == {"cone": "pyramidal", "noslip_iterations": 0}
+    monkeypatch.setattr(constants, "CONE", "elliptic")
+    monkeypatch.setattr(constants, "NOSLIP_ITERATIONS", 10)
+    assert SimEvaluator("flat", "quick").identity()["contact"] == {
+        "cone": "elliptic",
+        "noslip_iterations": 10,
+    }
+
+
+def test_the_emitted_model_uses_the_recorded_contact_model() -> None:
+    import mujoco
+
+    from rgdsl.exec.evaluate import build_model
+
+    model = build_model(robots.quadruped(), "flat")
+    assert model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+    assert model.opt.noslip_iterations == 0
+
+
 def test_a_result_records_its_actuator_model_and_replays_with_it() -> None:
     from rgdsl.exec.evaluate import EvalResult, build_model, evaluate
 
