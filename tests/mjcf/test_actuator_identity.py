@@ -22,8 +22,9 @@ def test_two_actuator_models_give_two_store_identities() -> None:
 
 def test_the_contact_model_is_part_of_the_store_identity(monkeypatch) -> None:
     """Results simulated with another friction cone are never reused for this one."""
-    import rgdsl.mjcf.constants as constants
     from rgdsl.cli.cmd_search import SimEvaluator
+
+    import rgdsl.mjcf.constants as constants
 
     pyramid = SimEvaluator("flat", "quick").identity()
     assert pyramid["contact"] == {"cone": "pyramidal", "noslip_iterations": 0}
