@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import click
-from rgdsl.cli.options import SEED, WORKERS
+from rgdsl.cli.options import SEED, WORKERS, actuator_option
 
 from rgdsl.diag import ConfigError, DesignFileError
 
@@ -108,13 +108,7 @@ def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[
     metavar="FIELD=VALUE",
     help="Override an MPPI config field, e.g. --set horizon=32 (repeatable).",
 )
-@click.option(
-    "--actuator",
-    type=click.Choice(["bullet", "servo"]),
-    default="bullet",
-    show_default=True,
-    help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
-)
+@actuator_option
 @click.option(
     "-o",
     "--output",

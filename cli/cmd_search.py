@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import click
-from rgdsl.cli.options import SEED, STEPS, WORKERS
+from rgdsl.cli.options import SEED, STEPS, WORKERS, actuator_option
 
 from rgdsl.diag import ConfigError
 
@@ -175,13 +175,7 @@ def _version() -> str:
     metavar="FIELD=VALUE",
     help="Override an MPPI field (as rgc eval).",
 )
-@click.option(
-    "--actuator",
-    type=click.Choice(["bullet", "servo"]),
-    default="bullet",
-    show_default=True,
-    help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
-)
+@actuator_option
 @click.option(
     "--option",
     "options",

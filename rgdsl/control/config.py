@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rgdsl.diag import ConfigError
-from rgdsl.settings import parse_value
+from rgdsl.settings import describe, parse_value
 
 __all__ = ["FIR_TAPS", "SIZE_LIMITS", "MPPIConfig", "apply_overrides", "default_nthread"]
 
@@ -133,7 +133,7 @@ class MPPIConfig:
             value = getattr(self, f.name)
             if not _matches(value, hints[f.name]):
                 raise ConfigError(
-                    f"MPPI config field {f.name!r} must be {_describe(hints[f.name])}, "
+                    f"MPPI config field {f.name!r} must be {describe(hints[f.name])}, "
                     f"got {value!r}."
                 )
 
@@ -214,21 +214,6 @@ def _matches(value: Any, hint: Any) -> bool:
     if hint is type(None):
         return value is None
     return isinstance(value, hint)
-
-
-def _describe(hint: Any) -> str:
-    origin = typing.get_origin(hint)
-    if hint is float:
-        return "a number"
-    if hint is int:
-        return "an integer"
-    if origin is tuple:
-        return "a comma-separated list of numbers"
-    if typing.get_args(hint):
-        return " or ".join(_describe(h) for h in typing.get_args(hint))
-    if hint is type(None):
-        return "none"
-    return getattr(hint, "__name__", str(hint))
 
 
 def _parse_text(name: str, text: str, hint: Any) -> Any:
