@@ -6,8 +6,6 @@ import dataclasses
 
 import pytest
 
-pytest.importorskip("mujoco")
-
 from rgdsl.control import MPPIConfig, get_profile
 from rgdsl.control.testmodels import initial_state, load_legged_robot
 

@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import math
 
-import pytest
-
 from rgdsl.derive.apply import apply_rule
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.design import initial_graph
@@ -271,12 +269,10 @@ def trace(grammar: Grammar, indices: list[int]):
 
 
 def compiled_standard() -> Grammar:
-    """``load_grammar("standard")``, or skip while the ``.rg`` compiler is not there yet."""
-    lang = pytest.importorskip("rgdsl.lang")
-    load = getattr(lang, "load_grammar", None)
-    if load is None:
-        pytest.skip("rgdsl.lang.load_grammar is not available yet")
-    return load("standard")
+    """``load_grammar("standard")``: a grammar that does not load fails the tests using it."""
+    from rgdsl.lang import load_grammar
+
+    return load_grammar("standard")
 
 
 def large_design(segments: int, *, leg_links: int = 2, fanout: int = 1):

@@ -10,8 +10,7 @@ from derive_fixtures import FROZEN_LAKE, trace
 from derive_fixtures import FROZEN_LAKE_MATCHES as EXPECTED
 
 from rgdsl.derive import canonical_hash, hash_is_exact, is_complete, random_derivation, replay
-
-dot_import = pytest.importorskip("rgdsl.lang.dot_import")
+from rgdsl.lang import dot_import
 
 
 def load(original_grammars: Path, name: str):

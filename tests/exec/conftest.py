@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-pytest.importorskip("mujoco")
-
 #: The original README's FrozenLake design as rule indices (original-semantics §1.11).
 FROZEN_LAKE = [0, 1, 1, 1, 6, 7, 10, 11, 13, 2, 4, 3, 4, 16, 8, 14, 4, 8, 3, 15, 15, 5, 3, 9, 8]
 FROZEN_LAKE_TEXT = ",".join(map(str, FROZEN_LAKE))
@@ -13,13 +11,10 @@ FROZEN_LAKE_TEXT = ",".join(map(str, FROZEN_LAKE))
 
 @pytest.fixture(scope="session")
 def standard():
-    """The shipped standard grammar (skips while the .rg compiler cannot load it)."""
-    try:
-        from rgdsl.lang import load_grammar
+    """The shipped standard grammar: a grammar that does not load fails these tests."""
+    from rgdsl.lang import load_grammar
 
-        return load_grammar("standard")
-    except Exception as err:  # another stage not ready: skip, don't fail this one
-        pytest.skip(f"the standard grammar does not load yet: {err}")
+    return load_grammar("standard")
 
 
 @pytest.fixture(scope="session")

@@ -205,9 +205,8 @@ def test_spans_point_into_the_dot_file(apr30):
 
 
 def test_imported_apr30_equals_the_shipped_standard_grammar(apr30):
-    lang = pytest.importorskip("rgdsl.lang")
-    if not hasattr(lang, "load_grammar"):
-        pytest.skip("the .rg compiler (rgdsl.lang.load_grammar) is not available yet")
+    from rgdsl import lang
+
     standard = lang.load_grammar("standard")
     assert apr30.rules == standard.rules
     assert apr30 == standard

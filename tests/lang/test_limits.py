@@ -130,7 +130,6 @@ def test_values_mujoco_refuses_are_rg214(attr: str, kind: str) -> None:
 
 def test_the_smallest_accepted_values_make_a_model_mujoco_compiles() -> None:
     """The boundaries are real: MuJoCo accepts what rgc check accepts at its edges."""
-    pytest.importorskip("mujoco")
     from rgdsl.derive import derive, replay_indices
     from rgdsl.mjcf import compile_model
     from rgdsl.robot.build import build_robot

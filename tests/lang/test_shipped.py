@@ -48,7 +48,8 @@ def test_rule_names_and_order_match_the_original(name: str, original_grammars: P
 
 @pytest.mark.parametrize("name", sorted(set(ORIGINS) - {"simple"}))
 def test_equals_the_dot_import(name: str, original_grammars: Path) -> None:
-    dot_import = pytest.importorskip("rgdsl.lang.dot_import")
+    from rgdsl.lang import dot_import
+
     dot, _ = ORIGINS[name]
     imported, _ = dot_import.import_dot((original_grammars / dot).read_text(), name=name)
     grammar = load_grammar(name)

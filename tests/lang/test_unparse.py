@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from shared_data import ORIGINALS, require
 
+from rgdsl import lang
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
 from rgdsl.derive.rule import (
@@ -72,9 +73,6 @@ def grow_rule(*edges: RhsEdge) -> Rule:
 
 
 def compile_source():
-    lang = pytest.importorskip("rgdsl.lang")
-    if not hasattr(lang, "compile_source"):
-        pytest.skip("the .rg compiler (rgdsl.lang.compile_source) is not available yet")
     return lang.compile_source
 
 
@@ -354,9 +352,6 @@ def test_toy_grammar_with_every_printed_construct_round_trips():
 
 
 def test_standard_rg_prints_back_to_an_equal_grammar():
-    lang = pytest.importorskip("rgdsl.lang")
-    if not hasattr(lang, "load_grammar"):
-        pytest.skip("the .rg compiler (rgdsl.lang.load_grammar) is not available yet")
     standard = lang.load_grammar("standard")
     text = grammar_to_rg(standard)
     assert "rule make_body_without_legs: body => body_segment" in text  # keeps type names
@@ -365,9 +360,6 @@ def test_standard_rg_prints_back_to_an_equal_grammar():
 
 @pytest.mark.parametrize("filename", ORIGINAL_FILES)
 def test_printed_source_is_already_in_rgc_fmt_canonical_form(filename):
-    lang = pytest.importorskip("rgdsl.lang")
-    if not hasattr(lang, "format_source"):
-        pytest.skip("the .rg formatter (rgdsl.lang.format_source) is not available yet")
     grammar = load_dot(original(filename))
     text = grammar_to_rg(grammar, comment="imported", rule_indices=True)
     assert lang.format_source(text) == text

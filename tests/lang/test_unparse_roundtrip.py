@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from rgdsl import lang
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import (
@@ -20,10 +20,6 @@ from rgdsl.derive.rule import (
     Rule,
 )
 from rgdsl.lang.unparse import grammar_to_rg
-
-lang = pytest.importorskip("rgdsl.lang")
-if not hasattr(lang, "compile_source"):
-    pytest.skip("the .rg compiler is not available yet", allow_module_level=True)
 
 SYMBOLS = (
     Symbol("a", "node", False),

@@ -23,11 +23,9 @@ def quadruped():
 
 @pytest.fixture(scope="session")
 def standard_grammar():
-    """The shipped standard grammar (skips if the .rg compiler is not available)."""
-    try:
-        from rgdsl.lang import load_grammar
-    except ImportError:
-        pytest.skip("rgdsl.lang.load_grammar is not available")
+    """The shipped standard grammar: a grammar that does not load fails these tests."""
+    from rgdsl.lang import load_grammar
+
     return load_grammar("standard")
 
 

@@ -24,7 +24,6 @@ def _can_create_in(folder: Path) -> bool:
 @pytest.fixture(scope="session")
 def inputs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """A design file, a results store with valid rows, and a DOT grammar, made once."""
-    pytest.importorskip("mujoco")
     root = tmp_path_factory.mktemp("inputs")
     design = root / "design.json"
     out = rgc("derive", "standard", "--indices", FROZEN_LAKE, "-o", str(design))

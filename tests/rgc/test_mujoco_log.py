@@ -46,7 +46,6 @@ def _run_in(folder: Path, *argv: str) -> list[str]:
 
 @pytest.fixture
 def empty_cwd(tmp_path: Path) -> Path:
-    pytest.importorskip("mujoco")
     folder = tmp_path / "cwd"
     folder.mkdir()
     return folder

@@ -86,14 +86,16 @@ def test_a_nan_setting_is_refused() -> None:
 
 
 def test_an_open_bound_refuses_its_end() -> None:
-    ghs = pytest.importorskip("rgdsl.search.ghs.ghs")
+    from rgdsl.search.ghs import ghs
+
     with pytest.raises(ConfigError, match="'lr' must be greater than 0"):
         ghs.GHSConfig(lr=0.0)
 
 
 @pytest.mark.parametrize("text", ["False", "false", "no", "off", "0"])
 def test_a_boolean_option_reads_the_usual_spellings_of_false(text: str) -> None:
-    ghs = pytest.importorskip("rgdsl.search.ghs.ghs")
+    from rgdsl.search.ghs import ghs
+
     values = parse_options((f"prune_unfinishable={text}",), ghs.GHSConfig)
     assert values == {"prune_unfinishable": False}
 

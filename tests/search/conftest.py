@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import shutil
 import tempfile
 from collections.abc import Callable, Iterator
@@ -63,8 +62,6 @@ def ray_cluster() -> Iterator[LocalCluster]:
     Ray is in the test extra, so in CI (``CI=true``) a missing Ray fails rather than skips.
     The folder is short (Ray's socket paths must fit in 107 bytes) and removed afterwards.
     """
-    if os.environ.get("CI") != "true":
-        pytest.importorskip("ray")
     root = Path(tempfile.mkdtemp(prefix="rgray-"))
     cluster = LocalCluster(root)
     try:

@@ -5,14 +5,13 @@ from __future__ import annotations
 import math
 
 import pytest
+import torch
 
-torch = pytest.importorskip("torch")
-
-from rgdsl.search import Outcome  # noqa: E402
-from rgdsl.search.ghs import GHSConfig, GHSSearch  # noqa: E402
-from rgdsl.search.ghs.ghs import epsilon_schedule  # noqa: E402
-from rgdsl.search.ghs.gnn import ValueNet, pad_batch  # noqa: E402
-from rgdsl.search.toy import ToySpace, toy_reward  # noqa: E402
+from rgdsl.search import Outcome
+from rgdsl.search.ghs import GHSConfig, GHSSearch
+from rgdsl.search.ghs.ghs import epsilon_schedule
+from rgdsl.search.ghs.gnn import ValueNet, pad_batch
+from rgdsl.search.toy import ToySpace, toy_reward
 
 FAST = {"max_nodes": 16, "opt_iter": 2, "num_samples": 4, "num_iterations": 50}
 

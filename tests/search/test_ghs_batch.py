@@ -7,13 +7,11 @@ import json
 
 import pytest
 
-torch = pytest.importorskip("torch")
-
-from rgdsl.search import Outcome, run_search  # noqa: E402
-from rgdsl.search.checkpoint import CheckpointError  # noqa: E402
-from rgdsl.search.executors import SerialExecutor  # noqa: E402
-from rgdsl.search.ghs import GHSConfig, GHSSearch  # noqa: E402
-from rgdsl.search.toy import ToySpace, toy_reward  # noqa: E402
+from rgdsl.search import Outcome, run_search
+from rgdsl.search.checkpoint import CheckpointError
+from rgdsl.search.executors import SerialExecutor
+from rgdsl.search.ghs import GHSConfig, GHSSearch
+from rgdsl.search.toy import ToySpace, toy_reward
 
 FAST = {"max_nodes": 16, "opt_iter": 2, "num_samples": 4, "num_iterations": 16}
 

@@ -243,7 +243,6 @@ def test_a_corrupt_store_is_a_one_line_error(tmp_path: Path) -> None:
 
 def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
     """MuJoCo + MPPI on the cheapest profile: a real reward comes back and is stored."""
-    pytest.importorskip("mujoco")
     store = tmp_path / "run.sqlite"
     result = _run(
         "search",
@@ -270,7 +269,6 @@ def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
 
 def test_a_ghs_search_on_the_quick_profile_scores_real_designs(tmp_path: Path) -> None:
     """Two GHS iterations with the quick MPPI profile: rewards are real simulations."""
-    pytest.importorskip("mujoco")
     store = tmp_path / "run.sqlite"
     result = _run(
         "search", "standard", "--algo", "ghs", "-n", "2", "--profile", "quick",
@@ -289,7 +287,6 @@ def test_a_ghs_search_on_the_quick_profile_scores_real_designs(tmp_path: Path) -
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["mcts", "ghs"])
 def test_end_to_end_search_of_every_backend_with_two_workers(tmp_path: Path, algo: str) -> None:
-    pytest.importorskip("mujoco")
     store = tmp_path / "run.sqlite"
     result = _run(
         "search",
@@ -329,7 +326,7 @@ def test_import_an_original_log_against_the_original_grammar(
 
 
 def test_the_search_evaluator_keeps_mujoco_warnings_out_of_the_terminal() -> None:
-    mujoco = pytest.importorskip("mujoco")
+    import mujoco
     from rgdsl.cli.cmd_search import SimEvaluator
 
     from rgdsl.lang import load_grammar
@@ -422,7 +419,6 @@ def _search_two(grammar: Path, store: Path, n: int) -> object:
 def test_a_design_the_simulator_refuses_is_stored_invalid_and_the_search_goes_on(
     tmp_path: Path, grammar_with_a_refused_design: Path
 ) -> None:
-    pytest.importorskip("mujoco")
     store = tmp_path / "run.sqlite"
     result = _search_two(grammar_with_a_refused_design, store, 2)
     assert result.exit_code == 0, result.output
@@ -437,7 +433,6 @@ def test_a_design_the_simulator_refuses_is_stored_invalid_and_the_search_goes_on
 def test_resuming_past_a_refused_design_continues_the_search(
     tmp_path: Path, grammar_with_a_refused_design: Path
 ) -> None:
-    pytest.importorskip("mujoco")
     store = tmp_path / "run.sqlite"
     assert _search_two(grammar_with_a_refused_design, store, 1).exit_code == 0
     result = _search_two(grammar_with_a_refused_design, store, 3)
