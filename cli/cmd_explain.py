@@ -21,7 +21,9 @@ def _near(code: str, codes: list[str]) -> list[str]:
     return [c for c in same_length if sum(a != b for a, b in zip(c, wanted, strict=True)) == 1][:5]
 
 
-@click.command("explain")
+@click.command(
+    "explain", short_help="Explain a diagnostic CODE: what it means, a bad example and the fix."
+)
 @click.argument("code", required=False)
 @click.option("--list", "list_codes", is_flag=True, help="List every code with its title.")
 def explain(code: str | None, list_codes: bool) -> None:

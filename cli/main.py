@@ -15,6 +15,7 @@ import sys
 from importlib.metadata import entry_points
 
 import click
+from click.utils import make_default_short_help
 
 from rgdsl.diag import RgError
 
@@ -40,6 +41,29 @@ COMMANDS: dict[str, str] = {
 }
 
 
+#: each built-in command's one-line help, so ``rgc --help`` lists them without importing a
+#: single command module (tests/rgc/test_help.py keeps it equal to the commands' own)
+SHORT_HELP: dict[str, str] = {
+    "check": "Check FILES (paths or shipped grammar names) and report all diagnostics.",
+    "fmt": "Format FILES (paths, or shipped grammar names with --check/--diff).",
+    "import-dot": "Import DOT_FILE (the original RoboGrammar format) and print it as .rg source.",
+    "derive": "Derive a design from GRAMMAR (a shipped name, a .rg file or an original .dot...",
+    "inspect": "Describe the robot of DESIGN (a design file written by `rgc derive -o`).",
+    "count": "Count the distinct complete designs GRAMMAR derives in at most --max-steps...",
+    "show": "Draw SOURCE: a grammar's rules (or its RULE), or a design file (.json).",
+    "export": "Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF.",
+    "render": "Render DESIGN (a design .json) offscreen to an image and optionally a video.",
+    "terrains": "List shipped terrains.",
+    "eval": "Evaluate DESIGN (a design file, or a grammar with --rules/--indices).",
+    "search": "Search GRAMMAR's designs for the best robot on --terrain.",
+    "results": "Summarise or export a results store, or `import` original CSV logs into a new...",
+    "best": "List the top designs of STORE (and write them with -o DIR).",
+    "plot": "Plot the cumulative best reward of each STORE (and GHS training curves).",
+    "lsp": "Run the .rg language server for an editor (LSP over stdio).",
+    "explain": "Explain a diagnostic CODE: what it means, a bad example and the fix.",
+}
+
+
 def _available() -> dict[str, str]:
     found = {}
     for name, target in COMMANDS.items():
@@ -56,6 +80,24 @@ class LazyGroup(click.Group):
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(_available())
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list from :data:`SHORT_HELP`: only plug-ins are imported to ask."""
+        names = self.list_commands(ctx)
+        limit = formatter.width - 6 - max((len(name) for name in names), default=0)
+        rows = []
+        for name in names:
+            if name in COMMANDS:
+                text = make_default_short_help(SHORT_HELP[name], limit)
+            else:
+                command = self.get_command(ctx, name)
+                if command is None or command.hidden:
+                    continue
+                text = command.get_short_help_str(limit)
+            rows.append((name, text))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
 
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
         target = _available().get(cmd_name)
