@@ -15,7 +15,6 @@ import sys
 from importlib.metadata import entry_points
 
 import click
-from click.utils import make_default_short_help
 
 from rgdsl.diag import RgError
 
@@ -88,7 +87,7 @@ class LazyGroup(click.Group):
         rows = []
         for name in names:
             if name in COMMANDS:
-                text = make_default_short_help(SHORT_HELP[name], limit)
+                text = _shorten(SHORT_HELP[name], limit)
             else:
                 command = self.get_command(ctx, name)
                 if command is None or command.hidden:
@@ -127,6 +126,14 @@ class LazyGroup(click.Group):
                 raise
             click.echo(f"error: {unexpected_message(err, ctx.invoked_subcommand)}", err=True)
             sys.exit(1)
+
+
+def _shorten(text: str, limit: int) -> str:
+    """``text`` cut at a word to fit ``limit`` columns, as click shortens a command's help."""
+    if len(text) <= limit:
+        return text
+    cut = text[: max(limit - 3, 1)].rsplit(" ", 1)[0]
+    return cut.rstrip(" .,;:") + "..."
 
 
 #: set this environment variable to see the traceback of an unexpected error
