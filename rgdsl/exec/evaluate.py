@@ -375,6 +375,8 @@ def evaluate(
     from rgdsl.control.rollout import initial_state
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import check_design, compile_model
+    from rgdsl.robot import build_robot
+    from rgdsl.robot.model import Robot
 
     silence_mujoco_warnings()
     start = time.perf_counter()
@@ -398,7 +400,7 @@ def evaluate(
     }
     design = _complete_design(design)
     try:  # the robot alone: whatever fails here is this design's own doing
-        robot = _robot_of(design)
+        robot = design if isinstance(design, Robot) else build_robot(design)
         graph = None if design is robot else design  # names links by rule and type
         invalid = check_design(robot, config=actuators, graph=graph)
         reason = invalid.reason if invalid is not None else ""

@@ -22,13 +22,18 @@ class BadValue(ValueError):
         self.hint = hint
 
 
-def _float(text: str) -> float:
+def _finite(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise BadValue("expected a number") from None
     if not math.isfinite(value):
         raise BadValue("expected a finite number")
+    return value
+
+
+def _float(text: str) -> float:
+    value = _finite(text)
     if abs(value) > MAX_MAGNITUDE:
         raise BadValue(f"the magnitude of a number is at most {MAX_MAGNITUDE:,.0f}")
     return value
@@ -36,12 +41,7 @@ def _float(text: str) -> float:
 
 def _degrees(text: str) -> float:
     """A number of degrees whose radians ``.rg`` accepts (at most MAX_MAGNITUDE rad)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise BadValue("expected a number") from None
-    if not math.isfinite(value):
-        raise BadValue("expected a finite number")
+    value = _finite(text)
     if abs(math.radians(value)) > MAX_MAGNITUDE:
         raise BadValue(f"an angle is at most {MAX_MAGNITUDE:,.0f} rad in magnitude")
     return value
