@@ -42,7 +42,7 @@ def main() -> None:
     compile_source(SOURCE, path="standard.rg")
     t2 = time.perf_counter()
 
-    from rgdsl.lang.check import analyse
+    from rgdsl.derive.analysis import analyse
     from rgdsl.lang.fmt import format_text
     from rgdsl.lang.lower import lower
 

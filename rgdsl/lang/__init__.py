@@ -2,9 +2,10 @@
 
 Layers, imported in one direction: ``ast`` (syntax tree) ← ``parse`` (text → tree, with
 ``syntax_errors``) ← ``values``/``lower`` (tree → :class:`~rgdsl.derive.grammar.Grammar`) ←
-``check`` (analyses) ← ``compile`` (the pipeline) ← ``fmt`` (formatter) and ``render``
-(diagnostics as text, JSON, SARIF, GitHub annotations). The language is specified in
-``docs/language.md``; every diagnostic code is listed in ``docs/diagnostics.md``.
+``compile`` (the pipeline, ending in the analyses of :mod:`rgdsl.derive.analysis`) ←
+``fmt`` (formatter) and ``render`` (diagnostics as text, JSON, SARIF, GitHub annotations).
+The language is specified in ``docs/language.md``; every diagnostic code is listed in
+``docs/diagnostics.md``.
 """
 
 from __future__ import annotations

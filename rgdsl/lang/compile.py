@@ -3,17 +3,17 @@
 This is the one place the stages are chained; :mod:`rgdsl.lang` re-exports the entry points.
 Syntax errors stop the pipeline (names cannot be checked in a file that does not parse), but
 all syntax errors of the file are reported; otherwise every name, type and rule error is
-reported, and the analyses (:mod:`rgdsl.lang.check`) run on the compiled grammar.
+reported, and the analyses (:mod:`rgdsl.derive.analysis`) run on the compiled grammar.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from rgdsl.derive.analysis import analyse
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import Diagnostic, GrammarError, Severity, Span
 from rgdsl.lang import ast
-from rgdsl.lang.check import analyse
 from rgdsl.lang.lower import lower
 from rgdsl.lang.parse import decode_source, parse_text
 

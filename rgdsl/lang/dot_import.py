@@ -96,6 +96,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from rgdsl.derive.analysis import analyse
 from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, GrammarError, Span
@@ -214,7 +215,9 @@ def import_dot(
     one node labelled ``robot``), else to the label required by the first rule whose pattern is
     a single labelled node, else to the first label any pattern requires. This is the checking
     mode (the CLI uses it to print warnings too); :func:`dot_to_grammar` and :func:`load_dot`
-    raise instead.
+    raise instead. An imported grammar gets the analyses a ``.rg`` file gets
+    (:func:`rgdsl.derive.analysis.analyse`: RG320-RG330, all warnings), after the import's
+    own diagnostics.
     """
     if len(text) > MAX_DOT_BYTES or len(text.encode("utf-8", "replace")) > MAX_DOT_BYTES:
         return None, decode_dot(text.encode("utf-8", "replace"), path)[1]
@@ -319,7 +322,9 @@ def import_dot(
         source_path=path,
         source_text=text,
     )
-    return grammar, diags
+    # ``link`` and ``joint`` exist in every DOT grammar without being declared, so neither
+    # is "declared but never used" (RG325) in one that happens not to use it.
+    return grammar, diags + analyse(grammar, used_symbols={LINK_SYMBOL, JOINT_SYMBOL})
 
 
 def dot_to_grammar(

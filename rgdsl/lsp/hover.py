@@ -1,7 +1,7 @@
 """Hover text: what a symbol, a component type, a rule or a rule-local name is.
 
 A symbol shows its kind and the rules that produce and consume it (the same ``produced`` and
-``required`` sets the analyses of :mod:`rgdsl.lang.check` use). A component type shows every
+``required`` sets the analyses of :mod:`rgdsl.derive.analysis` use). A component type shows every
 attribute after its ``from`` chain and defaults, with where each value comes from, and the
 mass a link gets. A rule shows its two sides on one line, its index for the original's
 rule-index sequences and, when the grammar compiled and the generating-polynomial count
@@ -14,10 +14,10 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field, replace
 
+from rgdsl.derive.analysis import produced, required
 from rgdsl.derive.attrs import LinkAttrs
 from rgdsl.derive.grammar import Grammar
 from rgdsl.lang import ast
-from rgdsl.lang.check import produced, required
 from rgdsl.lsp.analysis import Analysis
 from rgdsl.lsp.describe import attr_schema, attribute_rows, rule_text, spec_text
 from rgdsl.lsp.index import Index, Ref

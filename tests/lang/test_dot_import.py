@@ -67,6 +67,13 @@ def errors_of(text: str, path: str = "case.dot"):
     return grammar, [d for d in diags if d.is_error]
 
 
+def import_findings(text: str):
+    """The import's own diagnostics, without the grammar analyses (RG320-RG330) that also
+    run on every imported grammar: the one-rule toys here are never complete grammars."""
+    grammar, diags = import_dot(text)
+    return grammar, [d for d in diags if not "RG320" <= d.code <= "RG330"]
+
+
 # --- the shipped original grammars ----------------------------------------------------------
 
 
@@ -382,7 +389,7 @@ def test_edge_in_neither_subgraph_is_an_error():
 
 
 def test_unpaired_edge_id_warns_that_the_edge_is_not_preserved():
-    grammar, diags = import_dot(
+    grammar, diags = import_findings(
         'digraph r { subgraph L { t [require_label="t"]; p -> t [id="old"] } '
         'subgraph R { t [label="t"]; p } }'
     )
@@ -391,7 +398,7 @@ def test_unpaired_edge_id_warns_that_the_edge_is_not_preserved():
 
 
 def test_unpaired_r_edge_id_is_dropped_so_the_edge_is_plainly_created():
-    grammar, diags = import_dot(
+    grammar, diags = import_findings(
         'digraph r { subgraph L { t [require_label="t"] } '
         'subgraph R { t [label="t"]; n [label="t"]; t -> n [id="new"] } }'
     )
@@ -433,7 +440,7 @@ def test_created_node_without_label_or_shape_is_an_error():
 
 
 def test_kept_node_modified_without_required_label_warns():
-    grammar, diags = import_dot(
+    grammar, diags = import_findings(
         'digraph r { subgraph L { a [require_label="a"]; a -> b } '
         'subgraph R { a [label="a"]; b [shape=capsule] } }'
     )

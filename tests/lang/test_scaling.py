@@ -8,7 +8,8 @@ Work is measured by counting calls, never by timing.
 
 from __future__ import annotations
 
-from rgdsl.lang import check, compile_source
+from rgdsl.derive import analysis
+from rgdsl.lang import compile_source
 from rgdsl.lang.fmt import format_text
 
 LINKS = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\n"
@@ -59,13 +60,13 @@ def test_the_analyses_look_at_each_rule_a_bounded_number_of_times(monkeypatch) -
     """A chain of N rules needed N passes over all N rules to find them productive."""
     calls = {"produced": 0, "consumed": 0, "required": 0}
     for name in calls:
-        real = getattr(check, name)
+        real = getattr(analysis, name)
 
         def counting(rule, real=real, name=name):
             calls[name] += 1
             return real(rule)
 
-        monkeypatch.setattr(check, name, counting)
+        monkeypatch.setattr(analysis, name, counting)
     g, diags = compile_source(rule_chain(N))
     assert g is not None and diags == []
     rules = len(g.rules)

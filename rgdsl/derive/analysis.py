@@ -1,5 +1,10 @@
 """Static analyses of a compiled grammar: what can never happen, and what cannot build a robot.
 
+They live beside :class:`~rgdsl.derive.grammar.Grammar` rather than in the ``.rg`` front end
+because they need nothing but the compiled grammar: a ``.rg`` file (:mod:`rgdsl.lang.compile`)
+and an imported DOT file (:mod:`rgdsl.lang.dot_import`) get the same findings. The front end
+may pass what only it knows (the names a file declares and uses, and where).
+
 The grammar is treated like a context-free grammar over its nonterminal symbols (almost every
 RoboGrammar rule rewrites one nonterminal node or edge, plus context), in the style of Bison's
 ``reduce.c``. Terms:
@@ -220,7 +225,14 @@ def analyse(
     used_types: set[str] | None = None,
     type_spans: dict[str, Span | None] | None = None,
 ) -> list[Diagnostic]:
-    """Warnings (and tree-building errors) about ``grammar``, in source order per analysis."""
+    """Warnings about ``grammar``, in source order per analysis.
+
+    ``used_symbols`` and ``used_types`` are the names the source mentions anywhere (a ``.rg``
+    file may declare a symbol or type it never uses, RG325/RG326); ``None`` means the
+    grammar's own rules are all there is, as for an imported DOT file, whose symbols exist
+    only by use and which has no types. ``type_spans`` locates a type's declaration where it
+    differs from ``ComponentType.span``.
+    """
     out: list[Diagnostic] = []
     for rule in grammar.rules:
         _tree_checks(rule, out)
