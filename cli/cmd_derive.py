@@ -29,7 +29,7 @@ __all__ = ["derive", "load_grammar_arg", "summary_lines"]
 def load_grammar_arg(name_or_path: str) -> Grammar:
     """A grammar from a CLI argument: a shipped name, an ``.rg`` path or an original ``.dot``."""
     if name_or_path.endswith(".dot"):
-        from rgdsl.lang.dot_import import load_dot
+        from rgdsl.lang.dot import load_dot
 
         return load_dot(name_or_path)
     import rgdsl.lang

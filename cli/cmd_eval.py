@@ -33,7 +33,7 @@ def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
 
 def _load_grammar(spec: str) -> Any:
     if spec.endswith(".dot"):
-        from rgdsl.lang.dot_import import load_dot
+        from rgdsl.lang.dot import load_dot
 
         return load_dot(spec)
     try:

@@ -16,7 +16,7 @@ import click
 
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import GrammarError
-from rgdsl.lang import compile_source, dot_import
+from rgdsl.lang import compile_source, dot
 from rgdsl.lang.unparse import grammar_to_rg
 
 
@@ -41,13 +41,13 @@ def import_dot_cmd(
 
     if output is not None:
         check_output(output, "-o")
-    text, diagnostics = dot_import.read_dot(dot_file)
+    text, diagnostics = dot.read_dot(dot_file)
     if text is None:
         for diagnostic in diagnostics:
             click.echo(str(diagnostic), err=True)
         click.echo(f"{dot_file}: nothing written", err=True)
         sys.exit(1)
-    grammar, diagnostics = dot_import.import_dot(text, path=str(dot_file), name=name, start=start)
+    grammar, diagnostics = dot.import_dot(text, path=str(dot_file), name=name, start=start)
     for diagnostic in diagnostics:
         click.echo(str(diagnostic), err=True)
     if grammar is None:
@@ -60,7 +60,7 @@ def import_dot_cmd(
         "rN: the rule's index in the original's rule sequences.",
         rule_indices=True,
     )
-    too_large = dot_import.printed_size_error(source, str(dot_file))
+    too_large = dot.printed_size_error(source, str(dot_file))
     if too_large is not None:
         click.echo(str(too_large), err=True)
         sys.exit(1)

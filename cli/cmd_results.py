@@ -139,6 +139,6 @@ def _import(
 
 
 def _dot(path: str) -> object:
-    from rgdsl.lang.dot_import import load_dot
+    from rgdsl.lang.dot import load_dot
 
     return load_dot(path)

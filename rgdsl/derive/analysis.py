@@ -2,7 +2,7 @@
 
 They live beside :class:`~rgdsl.derive.grammar.Grammar` rather than in the ``.rg`` front end
 because they need nothing but the compiled grammar: a ``.rg`` file (:mod:`rgdsl.lang.compile`)
-and an imported DOT file (:mod:`rgdsl.lang.dot_import`) get the same findings. The front end
+and an imported DOT file (:mod:`rgdsl.lang.dot.importer`) get the same findings. The front end
 may pass what only it knows (the names a file declares and uses, and where).
 
 The grammar is treated like a context-free grammar over its nonterminal symbols (almost every

@@ -236,8 +236,8 @@ def test_mixed_costs_equal_the_state_search_slow(n: int) -> None:
 )
 def test_original_grammars_count_like_their_shipped_ports(original_grammars, dot, name) -> None:
     # apr24 re-creates nodes instead of relabelling them in place: the same language
-    from rgdsl.lang import dot_import
+    from rgdsl.lang.dot import load_dot
 
-    grammar = dot_import.load_dot(original_grammars / f"{dot}.dot")
+    grammar = load_dot(original_grammars / f"{dot}.dot")
     result = count_designs_dp(grammar, 40, verify_steps=7)
     assert result.by_steps == dp(shipped(name), 40).by_steps

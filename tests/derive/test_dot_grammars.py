@@ -10,11 +10,11 @@ from derive_fixtures import FROZEN_LAKE, trace
 from derive_fixtures import FROZEN_LAKE_MATCHES as EXPECTED
 
 from rgdsl.derive import canonical_hash, hash_is_exact, is_complete, random_derivation, replay
-from rgdsl.lang import dot_import
+from rgdsl.lang import dot
 
 
 def load(original_grammars: Path, name: str):
-    return dot_import.load_dot(original_grammars / f"{name}.dot")
+    return dot.load_dot(original_grammars / f"{name}.dot")
 
 
 def test_apr30_reproduces_the_trace(original_grammars: Path) -> None:

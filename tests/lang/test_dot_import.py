@@ -14,7 +14,7 @@ from shared_data import ORIGINALS, require
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
 from rgdsl.diag import GrammarError, Severity
-from rgdsl.lang.dot_import import dot_to_grammar, import_dot, load_dot
+from rgdsl.lang.dot import dot_to_grammar, import_dot, load_dot
 
 CASES = Path(__file__).resolve().parent / "dot_cases"
 

@@ -12,8 +12,7 @@ import pytest
 from click.testing import CliRunner
 
 from rgdsl.diag import GrammarError
-from rgdsl.lang import dot_import
-from rgdsl.lang.dot_import import (
+from rgdsl.lang.dot import (
     MAX_DOT_BYTES,
     MAX_DOT_DEPTH,
     MAX_DOT_EDGES,
@@ -21,6 +20,7 @@ from rgdsl.lang.dot_import import (
     load_dot,
     read_dot,
 )
+from rgdsl.lang.dot import importer as dot_import
 
 RULE = 'digraph r { subgraph L { a [require_label="robot"] } subgraph R { a [label="b"] } }\n'
 LOCATED = re.compile(r"^\S+\.dot:\d+:\d+: error\[RG1\d\d\]: ", re.M)

@@ -13,10 +13,10 @@ from click.testing import CliRunner
 from rgdsl.cli.main import main
 
 from rgdsl.diag import TerrainError
-from rgdsl.lang import dot_import
 from rgdsl.lang.codes import CODES
 from rgdsl.lang.compile import compile_bytes, compile_source, read_source
-from rgdsl.lang.dot_import import import_dot
+from rgdsl.lang.dot import import_dot
+from rgdsl.lang.dot import importer as dot_import
 from rgdsl.lang.explain import all_pages, page
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, MAX_SYNTAX_ERRORS
 from rgdsl.terrain import format as terrain_format
@@ -67,7 +67,7 @@ def _unreadable(tmp: Path) -> list[str]:
 
 
 def _dot_too_deep() -> list[str]:
-    from rgdsl.lang.dot_parse import MAX_DOT_DEPTH
+    from rgdsl.lang.dot.parse import MAX_DOT_DEPTH
 
     depth = MAX_DOT_DEPTH + 1
     inner = 'subgraph L { a [require_label="s"] }'
@@ -76,7 +76,7 @@ def _dot_too_deep() -> list[str]:
 
 
 def _dot_too_many_edges() -> list[str]:
-    from rgdsl.lang.dot_parse import MAX_DOT_EDGES
+    from rgdsl.lang.dot.parse import MAX_DOT_EDGES
 
     chain = " -> ".join(["a"] * (MAX_DOT_EDGES + 2))
     return [

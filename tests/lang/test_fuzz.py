@@ -37,7 +37,7 @@ from shared_data import ORIGINALS, in_ci
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import Diagnostic
 from rgdsl.lang.compile import compile_bytes
-from rgdsl.lang.dot_import import decode_dot, import_dot, printed_size_error
+from rgdsl.lang.dot import decode_dot, import_dot, printed_size_error
 from rgdsl.lang.fmt import format_text
 from rgdsl.lang.render import FileReport, render_human
 from rgdsl.lang.unparse import grammar_to_rg

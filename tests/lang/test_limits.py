@@ -13,7 +13,7 @@ import pytest
 
 from rgdsl.diag import Diagnostic
 from rgdsl.lang import compile_source
-from rgdsl.lang.dot_import import import_dot
+from rgdsl.lang.dot import import_dot
 from rgdsl.lang.lower import MAX_STEPS_LIMIT
 from rgdsl.lang.values import MAX_MAGNITUDE, MIN_DENSITY, MIN_SIZE
 

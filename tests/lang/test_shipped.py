@@ -48,10 +48,10 @@ def test_rule_names_and_order_match_the_original(name: str, original_grammars: P
 
 @pytest.mark.parametrize("name", sorted(set(ORIGINS) - {"simple"}))
 def test_equals_the_dot_import(name: str, original_grammars: Path) -> None:
-    from rgdsl.lang import dot_import
+    from rgdsl.lang.dot import import_dot
 
     dot, _ = ORIGINS[name]
-    imported, _ = dot_import.import_dot((original_grammars / dot).read_text(), name=name)
+    imported, _ = import_dot((original_grammars / dot).read_text(), name=name)
     grammar = load_grammar(name)
     assert imported is not None
     assert imported.rules == grammar.rules

@@ -21,7 +21,7 @@ from rgdsl.derive.rule import (
     Rule,
 )
 from rgdsl.diag import GrammarError
-from rgdsl.lang.dot_import import load_dot
+from rgdsl.lang.dot import load_dot
 from rgdsl.lang.unparse import format_angle, format_number, grammar_to_rg
 
 CASES = Path(__file__).resolve().parent / "dot_cases"

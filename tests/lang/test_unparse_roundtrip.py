@@ -192,7 +192,7 @@ _DOT_FILES = st.lists(_DIGRAPH, min_size=1, max_size=3).map(
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_DOT_FILES)
 def test_imported_dot_prints_and_compiles_back_equal(text):
-    from rgdsl.lang.dot_import import import_dot
+    from rgdsl.lang.dot import import_dot
 
     grammar, diagnostics = import_dot(text, path="random.dot")
     assert (grammar is None) == any(d.is_error for d in diagnostics)

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rgdsl.diag import Diagnostic, Severity, Span
-from rgdsl.lang.dot_lex import Tok, diag, quoted
-from rgdsl.lang.dot_values import EDGE_ATTRS, NODE_ATTRS, BadValue
+from rgdsl.lang.dot.lex import Tok, diag, quoted
+from rgdsl.lang.dot.values import EDGE_ATTRS, NODE_ATTRS, BadValue
 
 __all__ = ["MAX_DOT_DEPTH", "MAX_DOT_EDGES", "Attr", "Digraph", "Edge", "Node", "Parser"]
 

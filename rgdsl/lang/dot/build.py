@@ -19,8 +19,8 @@ from rgdsl.derive.rule import (
     Rule,
 )
 from rgdsl.diag import Diagnostic, Severity, Span
-from rgdsl.lang.dot_lex import diag, quoted
-from rgdsl.lang.dot_parse import Attr, Digraph, Edge, Node
+from rgdsl.lang.dot.lex import diag, quoted
+from rgdsl.lang.dot.parse import Attr, Digraph, Edge, Node
 
 __all__ = ["JOINT_SYMBOL", "LINK_SYMBOL", "Builder"]
 

@@ -3,10 +3,10 @@
 The original (allanzhao/RoboGrammar) writes a grammar as a sequence of ``digraph NAME {...}``
 blocks, one rule each, with subgraphs ``L`` (the pattern) and ``R`` (the replacement).
 This module reads that dialect (original-semantics.md §1.1) with a small hand-written lexer
-(:mod:`~rgdsl.lang.dot_lex`) and recursive-descent parser (:mod:`~rgdsl.lang.dot_parse`), so
+(:mod:`~rgdsl.lang.dot.lex`) and recursive-descent parser (:mod:`~rgdsl.lang.dot.parse`), so
 every problem is reported at its own ``path:line:col``, and maps each digraph onto
 :class:`~rgdsl.derive.rule.Rule` exactly as the original builds rules (§1.2, §1.3;
-:mod:`~rgdsl.lang.dot_values`, :mod:`~rgdsl.lang.dot_build`). Importing ``grammar_apr30.dot``
+:mod:`~rgdsl.lang.dot.values`, :mod:`~rgdsl.lang.dot.build`). Importing ``grammar_apr30.dot``
 with ``name="standard"`` yields a grammar equal to the compiled ``grammars/standard.rg``.
 
 Unlike the original, which silently stops at the first digraph that fails to parse (so trailing
@@ -100,9 +100,9 @@ from rgdsl.derive.analysis import analyse
 from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, GrammarError, Span
-from rgdsl.lang.dot_build import JOINT_SYMBOL, LINK_SYMBOL, Builder
-from rgdsl.lang.dot_lex import diag, lex, quoted
-from rgdsl.lang.dot_parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
+from rgdsl.lang.dot.build import JOINT_SYMBOL, LINK_SYMBOL, Builder
+from rgdsl.lang.dot.lex import diag, lex, quoted
+from rgdsl.lang.dot.parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, decode_source
 from rgdsl.lang.unparse import KEYWORDS
 
