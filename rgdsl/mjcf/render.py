@@ -7,8 +7,10 @@ then ``osmesa`` in a subprocess and sets the first that renders. On Debian the p
 ``libegl1`` + ``libgl1-mesa-dri`` (EGL, Mesa's software driver works without a GPU) or
 ``libosmesa6`` (OSMesa).
 
-The camera tracks the root body (``link0``) from the front-left, so a walking robot stays in
-frame.
+Videos track the root body (``link0``) from the front-left, so a walking robot stays in frame,
+at a distance fitted to every pose of the episode. A time-lapse (:func:`render_timelapse`, the
+paper's Figure 9) is one picture from a fixed camera that frames every link at every step of the
+episode, with the robot drawn at several instants, fading from early to late.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rgdsl.diag import ConfigError, RgError
+from rgdsl.mjcf.replay import Episode, replay, robot_geoms
 
 if TYPE_CHECKING:
     import mujoco
@@ -34,6 +37,7 @@ __all__ = [
     "highlight_links",
     "render_rollout",
     "render_still",
+    "render_timelapse",
     "select_gl_backend",
     "write_image",
     "write_video",
@@ -137,6 +141,16 @@ def _renderer(model: mujoco.MjModel, config: RenderConfig) -> mujoco.Renderer:
 MIN_DISTANCE_M = 1.2
 
 
+def _half_fov(model: mujoco.MjModel, config: RenderConfig) -> float:
+    """Half the narrower field of view (radians): the cone a tracked robot must stay in."""
+    half_fovy = np.radians(model.vis.global_.fovy) / 2.0
+    return float(min(half_fovy, np.arctan(np.tan(half_fovy) * config.width / config.height)))
+
+
+def _reach_distance(model: mujoco.MjModel, reach: float, config: RenderConfig) -> float:
+    return max(MIN_DISTANCE_M, 1.15 * reach / float(np.sin(_half_fov(model, config))))
+
+
 def fitted_distance(model: mujoco.MjModel, data: mujoco.MjData, config: RenderConfig) -> float:
     """Camera distance at which every robot geom at its current pose fits the frame.
 
@@ -152,9 +166,7 @@ def fitted_distance(model: mujoco.MjModel, data: mujoco.MjData, config: RenderCo
     if not robot.any():
         return MIN_DISTANCE_M
     reach = np.linalg.norm(data.geom_xpos[robot] - centre, axis=1) + model.geom_rbound[robot]
-    half_fovy = np.radians(model.vis.global_.fovy) / 2.0
-    half_fov = min(half_fovy, np.arctan(np.tan(half_fovy) * config.width / config.height))
-    return max(MIN_DISTANCE_M, 1.15 * float(reach.max()) / float(np.sin(half_fov)))
+    return _reach_distance(model, float(reach.max()), config)
 
 
 #: Colour of the links a render highlights (the self-colliding ones): a red no default has.
@@ -173,15 +185,25 @@ def highlight_links(model: mujoco.MjModel, links: Sequence[int]) -> None:
             model.geom_rgba[geom] = HIGHLIGHT_RGBA
 
 
-def _camera(model: mujoco.MjModel, config: RenderConfig, data: mujoco.MjData) -> mujoco.MjvCamera:
+def _camera(
+    model: mujoco.MjModel,
+    config: RenderConfig,
+    data: mujoco.MjData,
+    reach: float | None = None,
+) -> mujoco.MjvCamera:
+    """The tracking camera; ``reach`` (an episode's, see :class:`Episode`) sets its distance
+    for a whole episode, else the pose in ``data`` does."""
     import mujoco
 
     camera = mujoco.MjvCamera()
     camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
     camera.trackbodyid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "link0")
-    camera.distance = (
-        config.distance if config.distance is not None else fitted_distance(model, data, config)
-    )
+    if config.distance is not None:
+        camera.distance = config.distance
+    elif reach is not None:
+        camera.distance = _reach_distance(model, reach, config)
+    else:
+        camera.distance = fitted_distance(model, data, config)
     camera.azimuth = config.azimuth
     camera.elevation = config.elevation
     return camera
@@ -199,6 +221,13 @@ def render_still(model: mujoco.MjModel, config: RenderConfig | None = None) -> n
         return renderer.render().copy()
 
 
+def frame_steps(model: mujoco.MjModel, seconds: float, fps: int) -> list[int]:
+    """The sim steps a video of ``seconds`` at ``fps`` shows (the start and every 1/fps)."""
+    nstep = round(seconds / model.opt.timestep)
+    every = max(1, round(1.0 / (fps * model.opt.timestep)))
+    return list(range(0, nstep + 1, every))
+
+
 def render_rollout(
     model: mujoco.MjModel,
     *,
@@ -210,30 +239,151 @@ def render_rollout(
     """Frames of a simulation from the start pose, at ``config.fps``.
 
     ``controls`` is a (T, nu) array of joint targets, each held for ``control_interval`` sim
-    steps (the last one is held after the sequence ends); ``None`` means zero targets.
+    steps (the last one is held after the sequence ends); ``None`` means zero targets. The
+    tracking camera's distance fits the robot's largest extent over the whole episode.
     """
     import mujoco
 
     config = config or RenderConfig()
-    if controls is not None:
-        controls = np.asarray(controls, dtype=float)
-        if controls.ndim != 2 or controls.shape[1] != model.nu or len(controls) == 0:
-            raise ConfigError(f"controls must have shape (T, {model.nu}), got {controls.shape}")
+    episode = replay(
+        model,
+        frame_steps(model, seconds, config.fps),
+        controls=controls,
+        control_interval=control_interval,
+    )
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    nstep = round(seconds / model.opt.timestep)
-    every = max(1, round(1.0 / (config.fps * model.opt.timestep)))
+    camera = _camera(model, config, data, reach=episode.reach)
     frames: list[np.ndarray] = []
-    camera = _camera(model, config, data)  # fitted to the start pose, then fixed
     with _renderer(model, config) as renderer:
-        for step in range(nstep + 1):
-            if step % every == 0:
-                renderer.update_scene(data, camera=camera)
-                frames.append(renderer.render().copy())
-            if controls is not None:
-                data.ctrl[:] = controls[min(step // control_interval, len(controls) - 1)]
-            mujoco.mj_step(model, data)
+        for state in episode.states:
+            _set_state(model, data, state)
+            renderer.update_scene(data, camera=camera)
+            frames.append(renderer.render().copy())
     return frames
+
+
+def _set_state(model: mujoco.MjModel, data: mujoco.MjData, state: np.ndarray) -> None:
+    import mujoco
+
+    mujoco.mj_setState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    mujoco.mj_forward(model, data)
+
+
+#: A time-lapse's default view: from the robot's right side (+x, forward, runs left to right
+#: in the picture), looking down enough that the frame shows ground, not sky, at the top.
+TIMELAPSE_AZIMUTH = 90.0
+TIMELAPSE_ELEVATION = -30.0
+#: Opacity of the earliest robot in a time-lapse; the last is opaque.
+TIMELAPSE_FIRST_ALPHA = 0.25
+#: The geom group a time-lapse moves the robot to while it renders the empty terrain.
+_HIDDEN_GROUP = 5
+
+
+def fade_alphas(count: int, first: float = TIMELAPSE_FIRST_ALPHA) -> np.ndarray:
+    """Opacity of each of ``count`` instants, rising linearly from ``first`` to 1."""
+    if count == 1:
+        return np.ones(1)
+    return first + (1.0 - first) * np.arange(count) / (count - 1)
+
+
+def composite(
+    background: np.ndarray, layers: Sequence[tuple[np.ndarray, np.ndarray]]
+) -> np.ndarray:
+    """``background`` with each ``(image, mask)`` layer's masked pixels blended over it in order.
+
+    The opacities come from :func:`fade_alphas`, so later layers sit on top and are stronger.
+    """
+    out = np.asarray(background, dtype=float).copy()
+    for alpha, (image, mask) in zip(fade_alphas(len(layers)), layers, strict=True):
+        out[mask] = (1.0 - alpha) * out[mask] + alpha * np.asarray(image, dtype=float)[mask]
+    return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+
+
+def timelapse_camera(
+    model: mujoco.MjModel, episode: Episode, config: RenderConfig
+) -> mujoco.MjvCamera:
+    """A fixed camera at ``config``'s angles that sees the box every link stayed in."""
+    import mujoco
+
+    from rgdsl.mjcf.framing import fit_distance
+
+    lookat = (episode.low + episode.high) / 2.0
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    points = episode.low + corners * (episode.high - episode.low)
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+    camera.lookat[:] = lookat
+    camera.azimuth = config.azimuth
+    camera.elevation = config.elevation
+    camera.distance = config.distance or max(
+        MIN_DISTANCE_M / 2.0,
+        fit_distance(
+            points,
+            np.zeros(len(points)),
+            lookat,
+            azimuth=config.azimuth,
+            elevation=config.elevation,
+            fovy=float(model.vis.global_.fovy),
+            aspect=config.width / config.height,
+        ),
+    )
+    return camera
+
+
+def render_timelapse(
+    model: mujoco.MjModel,
+    *,
+    controls: np.ndarray | None = None,
+    control_interval: int = 16,
+    seconds: float = 4.0,
+    frames: int = 6,
+    config: RenderConfig | None = None,
+) -> np.ndarray:
+    """One (H, W, 3) picture of an episode: the robot at ``frames`` evenly spaced instants
+    from the start to ``seconds``, each blended over the empty terrain, early ones faint.
+
+    The robot's pixels come from MuJoCo's segmentation render, so the blend is exact at every
+    edge, and the terrain behind a faint robot is the terrain itself (rendered once with the
+    robot hidden), not a darker copy of it. ``config`` defaults to a side view
+    (:data:`TIMELAPSE_AZIMUTH`, :data:`TIMELAPSE_ELEVATION`).
+    """
+    import mujoco
+
+    if frames < 1:
+        raise ConfigError(f"a time-lapse needs at least one frame, got {frames}")
+    config = config or RenderConfig(azimuth=TIMELAPSE_AZIMUTH, elevation=TIMELAPSE_ELEVATION)
+    nstep = round(seconds / model.opt.timestep)
+    steps = sorted({round(x) for x in np.linspace(0, nstep, frames)})
+    episode = replay(model, steps, controls=controls, control_interval=control_interval)
+    camera = timelapse_camera(model, episode, config)
+    data = mujoco.MjData(model)
+    robot = np.zeros(model.ngeom, dtype=bool)
+    robot[robot_geoms(model)] = True
+    hidden = mujoco.MjvOption()
+    hidden.geomgroup[_HIDDEN_GROUP] = 0
+    groups = model.geom_group.copy()
+    layers = []
+    with _renderer(model, config) as renderer:
+        _set_state(model, data, episode.states[0])
+        try:
+            model.geom_group[robot] = _HIDDEN_GROUP
+            renderer.update_scene(data, camera=camera, scene_option=hidden)
+            background = renderer.render().copy()
+        finally:
+            model.geom_group[:] = groups
+        for state in episode.states:
+            _set_state(model, data, state)
+            renderer.update_scene(data, camera=camera)
+            image = renderer.render().copy()
+            renderer.enable_segmentation_rendering()
+            renderer.update_scene(data, camera=camera)
+            ids = renderer.render()
+            renderer.disable_segmentation_rendering()
+            is_geom = ids[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)
+            mask = is_geom & robot[np.clip(ids[..., 0], 0, model.ngeom - 1)]
+            layers.append((image, mask))
+    return composite(background, layers)
 
 
 def write_image(path: str | Path, frame: np.ndarray) -> None:

@@ -64,6 +64,14 @@ def gl() -> str:
     pytest.skip("no offscreen OpenGL backend (install libegl1 libgl1-mesa-dri or libosmesa6)")
 
 
+def _result(controls: list) -> str:
+    """An evaluation result file as `rgc eval -o` writes it, with these controls."""
+    from rgdsl.exec import EvalResult
+
+    data = EvalResult(reward=4.0, valid=True, terrain="flat").to_dict()
+    return json.dumps({**data, "controls": controls})
+
+
 def rgc_subprocess(
     *args: str, cwd: Path, backend: str | None = None
 ) -> subprocess.CompletedProcess:
@@ -90,9 +98,7 @@ def test_render_writes_an_image_and_a_gif_of_a_control_sequence(
     import imageio.v3 as iio
 
     controls = tmp_path / "result.json"
-    controls.write_text(
-        json.dumps({"controls": [[0.2] * frozen_lake_robot.dof] * 3, "control_interval": 16})
-    )
+    controls.write_text(_result([[0.2] * frozen_lake_robot.dof] * 3))
     result = rgc_subprocess(
         "render",
         str(frozen_lake_design),
@@ -123,7 +129,7 @@ def test_render_rejects_a_malformed_controls_file(
     gl, frozen_lake_design: Path, tmp_path: Path
 ) -> None:
     bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps({"inputs": []}))
+    bad.write_text(json.dumps({"inputs": []}))  # not what `rgc eval -o` writes
     result = rgc_subprocess(
         "render",
         str(frozen_lake_design),
@@ -140,7 +146,8 @@ def test_render_rejects_a_malformed_controls_file(
         cwd=tmp_path,
         backend=gl,
     )
-    assert result.returncode == 1 and "'controls' list" in result.stderr
+    assert result.returncode == 1 and "not an rgdsl evaluation result" in result.stderr
+    assert "rgc eval -o FILE" in result.stderr and "Traceback" not in result.stderr
 
 
 def test_export_can_write_a_provenance_map(frozen_lake_design: Path, tmp_path: Path) -> None:
@@ -156,7 +163,7 @@ def test_render_refuses_ragged_controls_before_writing_anything(
     gl, frozen_lake_design: Path, tmp_path: Path
 ) -> None:
     bad = tmp_path / "ragged.json"
-    bad.write_text(json.dumps({"controls": [[0.1, 0.2], [0.3]], "control_interval": 16}))
+    bad.write_text(_result([[0.1, 0.2], [0.3]]))
     result = rgc_subprocess(
         "render", str(frozen_lake_design), "-o", "x.png", "--video", "v.gif",
         "--controls", str(bad), "--width", "32", "--height", "32",
