@@ -2,30 +2,53 @@
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
+from iso_reference import IsoClasses
 
 from rgdsl.derive import canonical_hash, is_complete
 from rgdsl.derive.count import count_designs, iter_derivations
 from rgdsl.diag import ConfigError
 
 
-def naive(grammar, n, mode="all"):
-    return {canonical_hash(G) for _, G in iter_derivations(grammar, n, mode=mode) if is_complete(G)}
+def naive(grammar, n: int, mode: str = "all") -> dict[str, int]:
+    """The designs of every derivation, told apart by VF2 alone (never by the hash checked).
+
+    Returns each design's canonical hash with its shortest derivation's length, after
+    checking the hash against the isomorphism classes: every derivation of one class has the
+    class's hash, and no two classes share one.
+    """
+    classes, hashes, shortest = IsoClasses(), {}, {}
+    for steps, G in iter_derivations(grammar, n, mode=mode):
+        if is_complete(G):
+            c = classes.add(G)
+            hashes.setdefault(c, set()).add(canonical_hash(G))
+            shortest[c] = min(shortest.get(c, len(steps)), len(steps))
+    assert all(len(h) == 1 for h in hashes.values()), "one design, several hashes"
+    by_class = {c: next(iter(h)) for c, h in hashes.items()}
+    assert len(set(by_class.values())) == len(classes), "two designs, one hash"
+    return {by_class[c]: shortest[c] for c in by_class}
+
+
+def agrees(result, reference: dict[str, int]) -> bool:
+    by_steps = Counter(reference.values())
+    return set(result.designs) == set(reference) and result.by_steps == dict(by_steps)
 
 
 @pytest.mark.parametrize("n", range(0, 8))
 def test_toy_count_equals_naive_enumeration(toy, n: int) -> None:
-    assert set(count_designs(toy, n).designs) == naive(toy, n)
+    assert agrees(count_designs(toy, n), naive(toy, n))
 
 
 @pytest.mark.parametrize("n", range(0, 6))
 def test_standard_count_equals_naive_enumeration(standard, n: int) -> None:
-    assert set(count_designs(standard, n).designs) == naive(standard, n)
+    assert agrees(count_designs(standard, n), naive(standard, n))
 
 
 @pytest.mark.parametrize("n", [4, 5])
 def test_first_match_count_equals_naive_first_match_enumeration(standard, n: int) -> None:
-    assert set(count_designs(standard, n, mode="first").designs) == naive(standard, n, "first")
+    assert agrees(count_designs(standard, n, mode="first"), naive(standard, n, "first"))
 
 
 def test_standard_counts_match_the_step_accounting(standard) -> None:
@@ -70,4 +93,4 @@ def test_standard_ten_step_count_matches_the_step_accounting(standard) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("n", [6])
 def test_standard_count_equals_naive_enumeration_slow(standard, n: int) -> None:
-    assert set(count_designs(standard, n).designs) == naive(standard, n)
+    assert agrees(count_designs(standard, n), naive(standard, n))
