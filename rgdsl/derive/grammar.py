@@ -23,7 +23,7 @@ from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Span
 
-__all__ = ["HASH_SCHEME", "ComponentType", "Grammar", "Symbol"]
+__all__ = ["HASH_SCHEME", "ComponentType", "Grammar", "Symbol", "canonical_symbols"]
 
 #: Bumped whenever the content-hash computation changes meaning.
 HASH_SCHEME = "rg-grammar-v1"
@@ -37,6 +37,17 @@ class Symbol:
     kind: Literal["node", "edge"]
     terminal: bool
     span: Span | None = field(default=None, compare=False)
+
+
+def canonical_symbols(symbols: list[Symbol] | tuple[Symbol, ...]) -> tuple[Symbol, ...]:
+    """Symbols in the one order every front end gives a grammar's symbol table: nonterminal
+    nodes, nonterminal edges, terminal nodes, terminal edges, each group sorted by name.
+
+    Declaration order carries no meaning, so with one order a ``.rg`` file, its reformatted
+    text and an imported DOT file of the same grammar give equal symbol tuples (and equal
+    grammars).
+    """
+    return tuple(sorted(symbols, key=lambda s: (s.terminal, s.kind != "node", s.name)))
 
 
 @dataclass(frozen=True)

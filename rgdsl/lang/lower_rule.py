@@ -1,13 +1,13 @@
 """Lowering of one rule (a ``rule NAME { lhs {...} rhs {...} }`` block or a refinement).
 
-Split from :mod:`rgdsl.lang.lower`, which owns name resolution; see its docstring for the
-canonical node and edge order this module produces.
+Names resolve through :class:`~rgdsl.lang.lower_env.LowerEnv`; the file-level lowering
+(:mod:`rgdsl.lang.lower`) calls this module, and its docstring gives the canonical node and
+edge order produced here.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 from rgdsl.derive.attrs import LINK_FIELDS
 from rgdsl.derive.rule import (
@@ -21,10 +21,8 @@ from rgdsl.derive.rule import (
 )
 from rgdsl.diag import Span
 from rgdsl.lang import ast
+from rgdsl.lang.lower_env import LowerEnv
 from rgdsl.lang.values import LINK_ATTRS, convert, did_you_mean
-
-if TYPE_CHECKING:
-    from rgdsl.lang.lower import _Lowering
 
 __all__ = ["lower_refine", "lower_rule_block"]
 
@@ -39,7 +37,7 @@ def _order(block: ast.Block) -> dict[str, ast.Name]:
     return seen
 
 
-def _node_stmts(env: _Lowering, block: ast.Block, rule: str) -> dict[str, ast.NodeStmt]:
+def _node_stmts(env: LowerEnv, block: ast.Block, rule: str) -> dict[str, ast.NodeStmt]:
     stmts: dict[str, ast.NodeStmt] = {}
     for stmt in block.stmts:
         if isinstance(stmt, ast.NodeStmt):
@@ -57,7 +55,7 @@ def _node_stmts(env: _Lowering, block: ast.Block, rule: str) -> dict[str, ast.No
 
 
 def _lower_lhs(
-    env: _Lowering, block: ast.Block, rule: str
+    env: LowerEnv, block: ast.Block, rule: str
 ) -> tuple[list[PatternNode], list[PatternEdge], dict[str, int], dict[str, ast.EdgeStmt], bool]:
     ok = True
     order = _order(block)
@@ -123,7 +121,7 @@ def _lower_lhs(
 
 
 def _rhs_node(
-    env: _Lowering,
+    env: LowerEnv,
     rule: str,
     name: str,
     stmt: ast.NodeStmt | None,
@@ -178,7 +176,7 @@ def _rhs_node(
 
 
 def _rhs_edge(
-    env: _Lowering,
+    env: LowerEnv,
     rule: str,
     stmt: ast.EdgeStmt,
     src: int,
@@ -233,7 +231,7 @@ def _rhs_edge(
     return [RhsEdge(src, dst, label, None, stmt.span)], True
 
 
-def lower_rule_block(env: _Lowering, item: ast.RuleBlock) -> Rule | None:
+def lower_rule_block(env: LowerEnv, item: ast.RuleBlock) -> Rule | None:
     rule = item.name.text
     lhs_nodes, lhs_edges, lhs_index, lhs_aliases, ok = _lower_lhs(env, item.lhs, rule)
     rhs_order = _order(item.rhs)
@@ -285,7 +283,7 @@ def lower_rule_block(env: _Lowering, item: ast.RuleBlock) -> Rule | None:
     )
 
 
-def lower_refine(env: _Lowering, item: ast.RuleRefine) -> Rule | None:
+def lower_refine(env: LowerEnv, item: ast.RuleRefine) -> Rule | None:
     """``rule r: body => body_segment`` (a node rule) or ``rule r: j => hinge`` (an edge rule)."""
     rule = item.name.text
     source = item.source.text

@@ -18,9 +18,9 @@ Mapping (the conventions the ``.rg`` compiler shares)
 -----------------------------------------------------
 - Symbols: every non-empty node ``label``/``require_label`` is a nonterminal node symbol and
   every non-empty edge ``label``/``require_label`` a nonterminal edge symbol; ``link`` (node)
-  and ``joint`` (edge) are the terminal symbols. They are listed in the compiler's canonical
-  order (nonterminal nodes, nonterminal edges, terminal nodes, terminal edges, each group
-  sorted by name), so equal grammars have equal symbol tuples whatever the source.
+  and ``joint`` (edge) are the terminal symbols. They are listed in
+  :func:`~rgdsl.derive.grammar.canonical_symbols` order, as the ``.rg`` compiler lists them,
+  so equal grammars have equal symbol tuples whatever the source.
 - A node whose merged attributes have a ``shape`` is a terminal link,
   ``NodeLabel("link", LinkAttrs(...))``; otherwise ``NodeLabel(label)``. An edge with a
   ``type`` other than ``none`` is a terminal joint, ``EdgeLabel("joint", JointAttrs(...))``;
@@ -97,7 +97,7 @@ import re
 from pathlib import Path
 
 from rgdsl.derive.analysis import analyse
-from rgdsl.derive.grammar import Grammar, Symbol
+from rgdsl.derive.grammar import Grammar, Symbol, canonical_symbols
 from rgdsl.derive.rule import Rule
 from rgdsl.diag import Diagnostic, GrammarError, Span
 from rgdsl.lang.dot.build import JOINT_SYMBOL, LINK_SYMBOL, Builder
@@ -307,11 +307,13 @@ def import_dot(
         )
         return None, diags
 
-    symbols = (
-        *(Symbol(s, "node", False, builder.node_symbols[s]) for s in sorted(builder.node_symbols)),
-        *(Symbol(s, "edge", False, builder.edge_symbols[s]) for s in sorted(builder.edge_symbols)),
-        Symbol(LINK_SYMBOL, "node", True),
-        Symbol(JOINT_SYMBOL, "edge", True),
+    symbols = canonical_symbols(
+        [
+            *(Symbol(s, "node", False, span) for s, span in builder.node_symbols.items()),
+            *(Symbol(s, "edge", False, span) for s, span in builder.edge_symbols.items()),
+            Symbol(LINK_SYMBOL, "node", True),
+            Symbol(JOINT_SYMBOL, "edge", True),
+        ]
     )
     grammar = Grammar(
         name=name if name is not None else _default_name(path),
