@@ -206,7 +206,7 @@ def render(
         )
         with atomic_output(timelapse, "--timelapse") as temp:
             write_image(temp, picture)
-        click.echo(f"wrote {timelapse} ({frames} instants over {seconds:g} s)", err=True)
+        click.echo(f"wrote {timelapse} ({frames} instants over {seconds:.2f} s)", err=True)
     if video is None:
         return
     clip = render_rollout(

@@ -37,6 +37,7 @@ COMMANDS: dict[str, str] = {
     "plot": "cmd_plot:plot",
     "lsp": "cmd_lsp:lsp",
     "explain": "cmd_explain:explain",
+    "report": "cmd_report:report",
 }
 
 
@@ -51,7 +52,7 @@ SHORT_HELP: dict[str, str] = {
     "count": "Count the distinct complete designs GRAMMAR derives in at most --max-steps...",
     "show": "Draw SOURCE: a grammar's rules (or its RULE), or a design file (.json).",
     "export": "Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF.",
-    "render": "Render DESIGN (a design .json) offscreen to an image and optionally a video.",
+    "render": "Render DESIGN (a design .json) offscreen: a still, a video, a time-lapse.",
     "terrains": "List shipped terrains.",
     "eval": "Evaluate DESIGN (a design file, or a grammar with --rules/--indices).",
     "search": "Search GRAMMAR's designs for the best robot on --terrain.",
@@ -60,6 +61,7 @@ SHORT_HELP: dict[str, str] = {
     "plot": "Plot the cumulative best reward of each STORE (and GHS training curves).",
     "lsp": "Run the .rg language server for an editor (LSP over stdio).",
     "explain": "Explain a diagnostic CODE: what it means, a bad example and the fix.",
+    "report": "Write one self-contained HTML report (plots, tables, renders, gaits) of STORE.",
 }
 
 

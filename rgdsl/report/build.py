@@ -1,0 +1,274 @@
+"""Assemble the report of one results store: read it, draw it, replay its best gaits.
+
+The order of the page is the order a researcher asks in: what was run (configuration and
+grammar hash), how it went (reward curve, per-terrain table, why designs were invalid), what
+it found (the top designs with a still, a time-lapse of the gait and the derivation as rule
+names), and, where the store has them, the trade-offs between terrains (Pareto fronts) and
+how GHS learned. A part the store cannot support (no training rows, one terrain) is left out;
+a part that fails to draw (no OpenGL, a design that no longer replays) says why in its place.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from rgdsl.diag import RgError
+from rgdsl.report.contents import RunContents, read_run, terrain_rows, top_designs
+from rgdsl.report.figures import learning_curves_png, reward_curve_png
+from rgdsl.report.gaits import (
+    PictureSize,
+    ReplaySetting,
+    record_gait,
+    render_design,
+    replay_settings,
+)
+from rgdsl.report.html import Figure, Section, definition_table, esc, page, table
+
+__all__ = ["ReportOptions", "build_report"]
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class ReportOptions:
+    """What to draw: ``top`` designs with a still each, the first ``gaits`` of them also
+    re-evaluated for a time-lapse (0: none, so nothing is simulated); ``render=False``
+    leaves every MuJoCo picture out (a machine without OpenGL)."""
+
+    top: int = 5
+    gaits: int = 3
+    pictures: PictureSize = field(default_factory=PictureSize)
+    render: bool = True
+
+
+def _number(value: float | None, digits: int = 4) -> str:
+    return "—" if value is None else f"{value:.{digits}f}"
+
+
+def _configuration(run: RunContents) -> Section:
+    meta = run.meta
+    wall = sum(r.wall_time for r in run.evaluations)
+    config = meta.evaluator_config
+    pairs: list[tuple[str, object]] = [
+        ("store", str(run.path)),
+        ("grammar", meta.grammar_name),
+        ("grammar hash", meta.grammar_hash),
+        ("terrain", meta.terrain),
+        ("backend", meta.backend),
+        ("seed", meta.seed),
+        ("batch (-j)", meta.batch),
+        ("evaluator profile", config.get("profile", "not recorded")),
+        ("actuator", (config.get("actuator") or {}).get("model", "not recorded")),
+        ("created", meta.created),
+        ("rgdsl version", meta.rgdsl_version or "not recorded"),
+        ("evaluations", f"{len(run.evaluations):,}"),
+        ("valid", f"{len(run.valid):,}"),
+        ("distinct designs", f"{run.designs:,}"),
+        ("reused from earlier results", f"{run.reused:,}"),
+        ("evaluation time (sum)", f"{wall:,.1f} s"),
+        ("last evaluation finished", run.evaluations[-1].finished_at),
+    ]
+    body = definition_table(pairs)
+    for name, value in (("search config", meta.search_config), ("evaluator identity", config)):
+        body += (
+            f"<details><summary>{esc(name)}</summary>"
+            f"<pre>{esc(json.dumps(value, indent=2, sort_keys=True))}</pre></details>"
+        )
+    return Section("configuration", "Configuration", body)
+
+
+def _rewards(run: RunContents) -> Section:
+    best = max((r.reward for r in run.valid), default=None)
+    caption = (
+        f"Reward of every evaluation and the best so far ({len(run.valid):,} valid of "
+        f"{len(run.evaluations):,}; best {_number(best)}). A reward of 4.00 is standing still, "
+        f"6.00 walking forward at about 1 m/s."
+    )
+    return Section(
+        "rewards", "Reward curve", Figure(reward_curve_png(run.evaluations), caption).html()
+    )
+
+
+def _terrains(run: RunContents) -> Section:
+    rows = [
+        (
+            row.terrain,
+            f"{row.evaluations:,}",
+            f"{row.valid:,}",
+            _number(row.best),
+            _number(row.mean),
+            _number(row.median),
+        )
+        for row in terrain_rows(run)
+    ]
+    header = ("terrain", "evaluations", "valid", "best", "mean", "median")
+    body = table(header, rows, numeric=(1, 2, 3, 4, 5))
+    reasons = run.invalid_reasons()
+    if reasons:
+        body += "<h3>Why designs were invalid</h3>" + table(
+            ("reason", "evaluations"), [(r, f"{n:,}") for r, n in reasons], numeric=(1,)
+        )
+    return Section("terrains", "Per-terrain results", body)
+
+
+def _design_graph(grammar: Any, record: Any) -> Any:
+    from rgdsl.derive import replay, replay_indices
+
+    return replay(grammar, replay_indices(grammar, record.rule_indices))
+
+
+def _terrain_result(record: Any, terrain: str) -> tuple[int, float | None]:
+    """The seed and reward ``record``'s design got on ``terrain`` (its own, for one terrain)."""
+    for part in getattr(record, "terrains", None) or ():
+        name = part.get("terrain") if isinstance(part, dict) else getattr(part, "terrain", None)
+        if name == terrain:
+            get = part.get if isinstance(part, dict) else lambda k, p=part: getattr(p, k, None)
+            seed = get("seed")
+            return (int(seed) if isinstance(seed, int) else record.eval_seed), get("reward")
+    return record.eval_seed, record.reward
+
+
+def _gait_caption(gait: Any, frames: int) -> str:
+    same = (
+        "the same as stored"
+        if gait.reproduced
+        else f"stored {_number(gait.stored_reward)}: not reproduced, so this is not exactly "
+        f"the gait the search scored"
+    )
+    return (
+        f"Gait on {gait.terrain}: {frames} instants of the optimised episode, faint (early) to "
+        f"solid (late). Re-evaluated with seed {gait.seed}: reward "
+        f"{_number(gait.replayed_reward)}, {same}."
+    )
+
+
+def _design_article(
+    rank: int,
+    record: Any,
+    graph: Any,
+    settings: list[ReplaySetting],
+    options: ReportOptions,
+    say: Progress,
+) -> str:
+    figures: list[str] = []
+    problems: list[str] = []
+    size = options.pictures
+    if graph is not None:
+        still = settings[0] if settings else ReplaySetting(terrain="flat", profile="")
+        say(f"rendering design {rank}")
+        try:
+            png = render_design(graph, still, size.still)
+            figures.append(Figure(png, f"Start pose on {still.terrain}.").html())
+        except RgError as err:
+            problems.append(f"no still: {err}")
+        if rank <= options.gaits:
+            for setting in settings:
+                seed, stored = _terrain_result(record, setting.terrain)
+                say(
+                    f"re-evaluating design {rank} on {setting.terrain} ({setting.profile} "
+                    f"profile, seed {seed}) for its time-lapse"
+                )
+                gait = record_gait(graph, record, setting, size, seed=seed, stored_reward=stored)
+                if gait.timelapse is not None:
+                    figures.append(Figure(gait.timelapse, _gait_caption(gait, size.frames)).html())
+                else:
+                    problems.append(f"no time-lapse on {setting.terrain}: {gait.note}")
+    header = (
+        f"#{rank} · reward {_number(record.reward)} · iteration {record.iteration} · "
+        f"{len(record.rule_names)} rules · design {record.design_hash[:12]}"
+    )
+    rules = "".join(f"<li>{esc(name)}</li>" for name in record.rule_names)
+    notes = "".join(f'<p class="note">{esc(p)}</p>' for p in problems)
+    return (
+        f'<article class="design"><h3>{esc(header)}</h3>{"".join(figures)}{notes}'
+        f"<details open><summary>Derivation ({len(record.rule_names)} rules, in order)"
+        f'</summary><ol class="rules">{rules}</ol></details></article>'
+    )
+
+
+def _designs(run: RunContents, options: ReportOptions, say: Progress) -> Section:
+    ranked = top_designs(run, options.top)
+    if not ranked:
+        return Section("designs", "Top designs", "<p>No valid design in this store.</p>")
+    settings = replay_settings(run.meta)
+    intro: list[str] = []
+    grammar = None
+    if options.render:
+        from rgdsl.store.grammar import grammar_of
+
+        try:
+            grammar = grammar_of(run.meta, where=str(run.path))
+        except RgError as err:
+            intro.append(f"No pictures: {err}")
+    else:
+        intro.append("Pictures were not drawn (no offscreen OpenGL, or --no-render).")
+    if options.render and not settings and options.gaits:
+        intro.append(
+            "No time-lapses: the store does not record how its designs were evaluated (an "
+            "import of the original's CSV logs), so their gaits cannot be replayed."
+        )
+    articles = []
+    for rank, record in enumerate(ranked, start=1):
+        graph = None
+        if grammar is not None:
+            try:
+                graph = _design_graph(grammar, record)
+            except RgError as err:
+                intro.append(f"Design #{rank} does not replay in the store's grammar: {err}")
+        articles.append(_design_article(rank, record, graph, settings, options, say))
+    lead = (
+        f"<p>The {len(ranked)} best designs by their best valid reward (as <code>rgc best"
+        f"</code> ranks them). The store keeps rewards, not controls, so each time-lapse comes "
+        f"from re-evaluating the design with the store's evaluator settings and its seed.</p>"
+    )
+    notes = "".join(f'<p class="note">{esc(n)}</p>' for n in intro)
+    return Section("designs", "Top designs", lead + notes + "".join(articles))
+
+
+def _learning(run: RunContents) -> Section | None:
+    if not run.training:
+        return None
+    caption = (
+        f"GHS's value network: mean training loss and the prediction error of each evaluated "
+        f"design ({len(run.training):,} learning phases), with the exploration rate ε."
+    )
+    return Section(
+        "learning", "GHS learning curves", Figure(learning_curves_png(run.training), caption).html()
+    )
+
+
+def build_report(
+    path: str | Path, options: ReportOptions | None = None, progress: Progress | None = None
+) -> str:
+    """The HTML text of the report of the store at ``path``.
+
+    ``progress`` is told what is being simulated or drawn (a report with time-lapses runs one
+    evaluation per pictured gait). MuJoCo pictures need an offscreen OpenGL backend chosen
+    before MuJoCo is imported (:func:`rgdsl.mjcf.render.select_gl_backend`).
+    """
+    options = options or ReportOptions()
+    say = progress or (lambda _message: None)
+    run = read_run(path)
+    sections = [_configuration(run), _rewards(run), _terrains(run)]
+    sections.append(_designs(run, options, say))
+    pareto = _pareto(run, options)
+    if pareto is not None:
+        sections.append(pareto)
+    learning = _learning(run)
+    if learning is not None:
+        sections.append(learning)
+    when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    subtitle = (
+        f"{run.meta.backend} search of grammar {run.meta.grammar_name!r} on {run.meta.terrain}; "
+        f"report written {when}"
+    )
+    return page(f"rgdsl report: {Path(path).name}", subtitle, sections)
+
+
+def _pareto(run: RunContents, options: ReportOptions) -> Section | None:
+    return None
