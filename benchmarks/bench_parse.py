@@ -66,7 +66,7 @@ def main() -> None:
 _TABLES = """
 import sys, time
 from lark import Lark
-from rgdsl.lang.parse import PARSER_OPTIONS
+from rgdsl.lang.syntax import PARSER_OPTIONS
 from rgdsl.lang.parser_cache import open_parser
 options = {**PARSER_OPTIONS, "propagate_positions": False}
 t = time.perf_counter()

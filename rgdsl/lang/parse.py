@@ -1,10 +1,10 @@
 """Text → syntax tree (:mod:`rgdsl.lang.ast`), reporting every independent syntax error.
 
 The grammar (``rg.lark``, package data) is LALR(1) with lark's contextual lexer, so a whole
-file parses in one pass and the parser object is built once per process (:func:`get_parser`;
-its tables are cached in a private per-user directory, :mod:`rgdsl.lang.parser_cache`). The
-syntax tree is built while parsing (lark's tree-less mode, an embedded transformer); each
-node's span is computed from its tokens.
+file parses in one pass and the parser object is built once per process
+(:func:`rgdsl.lang.syntax.get_parser`; its tables are cached in a private per-user directory,
+:mod:`rgdsl.lang.parser_cache`). The syntax tree is built while parsing (lark's tree-less mode,
+an embedded transformer); each node's span is computed from its tokens.
 
 Error recovery
 --------------
@@ -29,13 +29,18 @@ from lark import Lark, Token, Transformer, UnexpectedInput
 from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
 from rgdsl.lang.parser_cache import open_parser
+from rgdsl.lang.syntax import (
+    PARSER_OPTIONS,
+    contextual_keywords,
+    get_parser,
+    statement_keywords,
+)
 from rgdsl.lang.syntax_errors import describe_syntax_error
 
 __all__ = [
     "MAX_SOURCE_BYTES",
     "MAX_SYNTAX_ERRORS",
     "decode_source",
-    "get_parser",
     "parse_text",
 ]
 
@@ -44,22 +49,6 @@ __all__ = [
 MAX_SOURCE_BYTES = 2 * 1024 * 1024
 #: Syntax errors reported per file before giving up (RG112).
 MAX_SYNTAX_ERRORS = 50
-
-
-#: lark options of the ``.rg`` parser (the tests build a ``strict=True`` twin from them).
-PARSER_OPTIONS: dict[str, Any] = {
-    "parser": "lalr",
-    "lexer": "contextual",
-    "propagate_positions": True,
-    "maybe_placeholders": True,
-}
-
-
-@lru_cache(maxsize=1)
-def get_parser() -> Lark:
-    """The process-wide LALR parser for ``.rg`` that builds lark trees (built once; its tables
-    are cached per user). Used for error recovery and the syntax-error catalogue."""
-    return open_parser("rgdsl.lang", "rg.lark", **PARSER_OPTIONS)
 
 
 @lru_cache(maxsize=1)
@@ -277,12 +266,7 @@ class _ToAst(Transformer):
 # Multi-error recovery
 # --------------------------------------------------------------------------------------------
 
-#: Reserved keywords that can only start a top-level statement (``node``/``edge`` also follow
-#: ``terminal``). A chunk boundary is placed before each of them, at any brace depth.
-_STATEMENT_KEYWORDS = frozenset({"rg", "grammar", "start", "max_steps", "node", "edge", "rule"})
-_STATEMENT_KEYWORDS_TERMINAL = frozenset({"terminal"})
-#: ``link``/``joint`` start a statement only at depth 0 and when no name is expected.
-_TYPE_KEYWORDS = frozenset({"link", "joint"})
+#: After these tokens a word is a name, even a contextual keyword (``terminal node link``).
 _EXPECTS_NAME = frozenset(
     {"terminal", "node", "edge", ":", "=>", ",", "from", "start", "grammar", "rule", "as"}
 )
@@ -291,6 +275,8 @@ _SCAN = re.compile(r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[^\sA-Za-z_
 
 def _chunk_starts(text: str) -> list[int]:
     """Offsets where top-level statements probably start (always including 0)."""
+    starters = statement_keywords()  # a boundary before each, at any brace depth
+    contextual = contextual_keywords()  # `link`/`joint`: at depth 0 where no name is expected
     starts = [0]
     depth = 0
     prev = ""
@@ -300,13 +286,11 @@ def _chunk_starts(text: str) -> list[int]:
         if tok.startswith("#"):
             continue
         split = False
-        if tok in _STATEMENT_KEYWORDS_TERMINAL:
-            split = True
-        elif tok in _STATEMENT_KEYWORDS:
-            split = not (tok in ("node", "edge") and prev == "terminal")
-        elif tok in _TYPE_KEYWORDS:
+        if tok in contextual:
             split = depth == 0 and not expects_name
-        expects_name = tok in _EXPECTS_NAME or (tok in _TYPE_KEYWORDS and split)
+        elif tok in starters:  # `node`/`edge` right after `terminal` continue it
+            split = not (tok in ("node", "edge") and prev == "terminal")
+        expects_name = tok in _EXPECTS_NAME or (tok in contextual and split)
         if split:
             depth = 0
             if m.start() > starts[-1]:

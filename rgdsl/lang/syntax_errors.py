@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from lark import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from rgdsl.diag import Diagnostic, Severity, Span
+from rgdsl.lang.syntax import get_parser, keyword_terminals, keywords
 
 __all__ = ["SYNTAX_ERRORS", "SyntaxErrorEntry", "describe_syntax_error", "token_description"]
 
@@ -135,28 +136,6 @@ _FRIENDLY = {
     "STAR": "'*'",
     "$END": "end of file",
 }
-KEYWORDS = frozenset(
-    {
-        "RG",
-        "GRAMMAR",
-        "START",
-        "MAX_STEPS",
-        "NODE",
-        "EDGE",
-        "TERMINAL",
-        "LINK",
-        "JOINT",
-        "RULE",
-        "LHS",
-        "RHS",
-        "AS",
-        "MIRRORED",
-        "ABOUT",
-        "FROM",
-        "TRUE",
-        "FALSE",
-    }
-)
 
 _CHAR_HELP = {
     "=": "attributes are written `name: value`, with a colon",
@@ -173,8 +152,9 @@ def token_description(type_: str) -> str:
     """User-facing spelling of a terminal name (``'rule'``, ``a name``, ``'{'``...)."""
     if type_ in _FRIENDLY:
         return _FRIENDLY[type_]
-    if type_ in KEYWORDS:
-        return f"'{type_.lower()}'"
+    words = keyword_terminals()
+    if type_ in words:
+        return f"'{words[type_]}'"
     return type_.lower()
 
 
@@ -196,8 +176,6 @@ def _parse_example(text: str) -> object:
     err = _EXAMPLE_ERRORS.get(text)
     if err is not None:
         raise err.with_traceback(None)
-    from rgdsl.lang.parse import get_parser
-
     try:
         return get_parser().parse(text)
     except UnexpectedInput as e:
@@ -262,7 +240,7 @@ def describe_syntax_error(
     expects = set(getattr(err, "accepts", None) or getattr(err, "expected", None) or ())
     expected = _expected(expects)
     where = f" before '{cut_by}'" if at_end and cut_by else ""
-    if at_end and cut_by and expects == {"NAME"} and cut_by.upper() in KEYWORDS:
+    if at_end and cut_by and expects == {"NAME"} and cut_by in keywords():
         return Diagnostic(
             "RG108",
             Severity.ERROR,
@@ -303,7 +281,7 @@ def describe_syntax_error(
         return Diagnostic("RG102", Severity.ERROR, message, span, help=expected or None)
     tok = err.token  # type: ignore[union-attr]
     end = Span(path, line, col, line, col + len(str(tok)))
-    if tok.type in KEYWORDS and "NAME" in expects:
+    if tok.type in keyword_terminals() and "NAME" in expects:
         return Diagnostic(
             "RG108",
             Severity.ERROR,

@@ -39,14 +39,10 @@ from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import EdgeLabel, NodeLabel, RhsEdge, RhsNode, Rule
 from rgdsl.diag import Diagnostic, GrammarError, Severity
+from rgdsl.lang.syntax import keywords
 
-__all__ = ["KEYWORDS", "format_angle", "format_number", "grammar_to_rg"]
+__all__ = ["format_angle", "format_number", "grammar_to_rg"]
 
-#: Reserved words of ``.rg`` (docs/language.md, "Lexical structure").
-KEYWORDS = frozenset(
-    "rg grammar start max_steps node edge terminal link joint rule lhs rhs as mirrored about "
-    "from true false".split()
-)
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _INDENT = "  "
 
@@ -142,7 +138,7 @@ def _fail(message: str) -> GrammarError:
 
 
 def _check_ident(name: str, what: str) -> str:
-    if not _IDENT.match(name) or name in KEYWORDS:
+    if not _IDENT.match(name) or name in keywords():
         raise _fail(
             f"cannot print {what} {name!r} as .rg: it is not an identifier "
             f"([A-Za-z_][A-Za-z0-9_]*) or it is a keyword; rename it before printing"
@@ -168,7 +164,7 @@ class _TypeKey:
 class _Printer:
     def __init__(self, grammar: Grammar) -> None:
         self.g = grammar
-        self.taken: set[str] = set(KEYWORDS) | {s.name for s in grammar.symbols}
+        self.taken: set[str] = set(keywords()) | {s.name for s in grammar.symbols}
         self.types: dict[_TypeKey, str] = {}
         self.terminal_counts = {
             kind: sum(1 for s in grammar.symbols if s.kind == kind and s.terminal)
@@ -224,7 +220,7 @@ class _Printer:
 
     def _is_free(self, name: str) -> bool:
         """Whether a rule-local node name can name a type: an identifier that is no symbol."""
-        return bool(_IDENT.match(name)) and name not in self.declared and name not in KEYWORDS
+        return bool(_IDENT.match(name)) and name not in self.declared and name not in keywords()
 
     def _name_types(self) -> None:
         for rule in self.g.rules:
@@ -492,7 +488,7 @@ def _local_names(rule: Rule) -> tuple[list[str], list[str]]:
         base = re.sub(r"[^A-Za-z0-9_]", "_", name) or "n"
         if not re.match(r"[A-Za-z_]", base):
             base = f"n_{base}"
-        if base in KEYWORDS:
+        if base in keywords():
             base = f"{base}_node"
         out, k = base, 2
         while out in used:

@@ -23,34 +23,22 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import lru_cache
 
 from lark import UnexpectedInput
-from lark.lexer import PatternStr
 from lsprotocol import types
 
-from rgdsl.lang.parse import get_parser
+from rgdsl.lang.syntax import get_parser, keyword_terminals, statement_keywords
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
 from rgdsl.lsp.describe import DIMENSION_UNITS, attr_schema, spec_text
 from rgdsl.lsp.index import Index
-from rgdsl.lsp.statements import EXPECTS_NAME, statement_keywords
+from rgdsl.lsp.statements import EXPECTS_NAME
 
-__all__ = ["complete", "keyword_terminals"]
+__all__ = ["complete"]
 
 _TOKEN = re.compile(
     r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|\S"
 )
 _WORD_END = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-
-
-@lru_cache(maxsize=1)
-def keyword_terminals() -> dict[str, str]:
-    """Terminal name → keyword, for every literal word of ``rg.lark``."""
-    out = {}
-    for t in get_parser().terminals:
-        if isinstance(t.pattern, PatternStr) and re.fullmatch(r"[a-z_]+", t.pattern.value):
-            out[t.name] = t.pattern.value
-    return out
 
 
 @dataclass(frozen=True)

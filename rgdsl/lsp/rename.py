@@ -8,11 +8,8 @@ point: a rename that merged two names would silently change what the grammar mea
 
 from __future__ import annotations
 
-import re
-from functools import lru_cache
-
 from rgdsl.diag import Span
-from rgdsl.lang.parse import get_parser
+from rgdsl.lang.syntax import name_pattern
 from rgdsl.lsp.index import Index, Ref
 
 __all__ = ["RenameRefused", "rename_spans"]
@@ -20,12 +17,6 @@ __all__ = ["RenameRefused", "rename_spans"]
 
 class RenameRefused(ValueError):
     """The rename would break or merge names; the message says which and why."""
-
-
-@lru_cache(maxsize=1)
-def _name_pattern() -> re.Pattern[str]:
-    terminal = next(t for t in get_parser().terminals if t.name == "NAME")
-    return re.compile(terminal.pattern.to_regexp())
 
 
 def check_renamable(ref: Ref) -> None:
@@ -36,7 +27,7 @@ def check_renamable(ref: Ref) -> None:
 def rename_spans(index: Index, ref: Ref, new: str) -> list[Span]:
     """Spans of every occurrence of ``ref``'s name to rewrite as ``new``."""
     check_renamable(ref)
-    if not _name_pattern().fullmatch(new):
+    if not name_pattern().fullmatch(new):
         raise RenameRefused(
             f"'{new}' is not a valid name: names are [A-Za-z_][A-Za-z0-9_]* and not a "
             "reserved keyword"

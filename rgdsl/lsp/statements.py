@@ -10,25 +10,16 @@ all cut the text here.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
 
-from rgdsl.lang.parse import get_parser
+from rgdsl.lang.syntax import statement_keywords
 
-__all__ = ["EXPECTS_NAME", "statement_keywords", "statement_starts"]
+__all__ = ["EXPECTS_NAME", "statement_starts"]
 
 _TOKEN = re.compile(r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[^\sA-Za-z_#]+")
 #: after these a word is a name, even a statement keyword like `link`
 EXPECTS_NAME = frozenset(
     {":", "=>", ",", "->", "from", "terminal", "as", "node", "edge", "start", "grammar", "rule"}
 )
-
-
-@lru_cache(maxsize=1)
-def statement_keywords() -> frozenset[str]:
-    """Keywords that can start a top-level statement: what the parser accepts first."""
-    parser = get_parser()
-    literal = {t.name: t.pattern.value for t in parser.terminals}
-    return frozenset(literal[t] for t in parser.parse_interactive("").accepts() if t in literal)
 
 
 def statement_starts(text: str) -> list[int]:

@@ -9,7 +9,7 @@ from lark import Lark
 
 from rgdsl.diag import ConfigError, GrammarError, RgSyntaxError
 from rgdsl.lang import check_file, compile_source, load_grammar, parse_file
-from rgdsl.lang.parse import PARSER_OPTIONS
+from rgdsl.lang.syntax import PARSER_OPTIONS
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -9,7 +9,8 @@ import pytest
 from rgdsl.diag import RgSyntaxError
 from rgdsl.lang import ast, compile_source, parse_file, parse_string
 from rgdsl.lang.compile import compile_bytes
-from rgdsl.lang.parse import MAX_SOURCE_BYTES, get_parser
+from rgdsl.lang.parse import MAX_SOURCE_BYTES
+from rgdsl.lang.syntax import get_parser
 
 STANDARD = Path(__file__).resolve().parents[2] / "grammars" / "standard.rg"
 

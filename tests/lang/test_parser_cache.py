@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from rgdsl.lang.parse import PARSER_OPTIONS
 from rgdsl.lang.parser_cache import _cache_file, cache_dir, is_private, open_parser
+from rgdsl.lang.syntax import PARSER_OPTIONS
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "getuid"), reason="POSIX user ids only")
 
@@ -139,7 +139,7 @@ def test_nothing_is_cached_in_the_shared_temporary_directory(tmp_path: Path) -> 
     env = {**os.environ, "TMPDIR": str(shared), "XDG_CACHE_HOME": str(tmp_path / "home")}
     code = (
         "from rgdsl.lang import compile_source\n"
-        "from rgdsl.lang.parse import get_parser\n"
+        "from rgdsl.lang.syntax import get_parser\n"
         f"assert compile_source({SOURCE!r})[0] is not None\n"
         "get_parser()\n"
         "import tempfile; print(tempfile.gettempdir())\n"

@@ -104,7 +104,7 @@ from rgdsl.lang.dot.build import JOINT_SYMBOL, LINK_SYMBOL, Builder
 from rgdsl.lang.dot.lex import diag, lex, quoted
 from rgdsl.lang.dot.parse import MAX_DOT_DEPTH, MAX_DOT_EDGES, Parser
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, decode_source
-from rgdsl.lang.unparse import KEYWORDS
+from rgdsl.lang.syntax import keywords, name_pattern
 
 __all__ = [
     "DEFAULT_MAX_STEPS",
@@ -152,7 +152,7 @@ def _unwritable_names(
     bad: list[tuple[str, str, Span | None]] = []
 
     def check(what: str, name: str, span: Span | None) -> None:
-        if not _IDENT.match(name) or (name in KEYWORDS and name not in (LINK_SYMBOL, JOINT_SYMBOL)):
+        if not name_pattern().fullmatch(name):  # `link`/`joint` are names where one is due
             bad.append((what, name, span))
 
     for kind, labels in (("node", builder.node_symbols), ("edge", builder.edge_symbols)):
@@ -194,7 +194,7 @@ def _default_name_of(name: str) -> str:
     """A ``.rg`` identifier close to ``name`` (for the hint of RG169)."""
     cleaned = re.sub(r"[^A-Za-z0-9_]", "_", name) or "name"
     cleaned = cleaned if re.match(r"[A-Za-z_]", cleaned) else f"n_{cleaned}"
-    return f"{cleaned}_" if cleaned in KEYWORDS else cleaned
+    return f"{cleaned}_" if cleaned in keywords() else cleaned
 
 
 def _default_name(path: str) -> str:
@@ -275,7 +275,7 @@ def import_dot(
     if clashes:
         return None, diags
     unwritable = _unwritable_names(builder, rules, seen)
-    if name is not None and (not _IDENT.match(name) or name in KEYWORDS):
+    if name is not None and (not _IDENT.match(name) or name in keywords()):
         unwritable.append(("the grammar name given", name, Span(path, 1, 1)))
     for what, bad_name, span in unwritable:
         builder.error(
