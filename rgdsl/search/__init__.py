@@ -15,6 +15,7 @@ from rgdsl.search.base import (
     Proposal,
     SearchBackend,
     SearchSummary,
+    TerrainOutcome,
     eval_seed,
     run_search,
 )
@@ -31,6 +32,7 @@ __all__ = [
     "Proposal",
     "SearchBackend",
     "SearchSummary",
+    "TerrainOutcome",
     "available_backends",
     "eval_seed",
     "get_backend",

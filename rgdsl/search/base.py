@@ -46,7 +46,7 @@ from rgdsl.diag import ConfigError, StoreError
 from rgdsl.search.checkpoint import CheckpointError
 from rgdsl.search.executors import SerialExecutor, WorkerDied, process_executor
 from rgdsl.search.space import DesignSpace, DesignState
-from rgdsl.store import Checkpoint, EvaluationRecord, Store, TrainingRecord
+from rgdsl.store import Checkpoint, EvaluationRecord, Store, TerrainResult, TrainingRecord
 
 __all__ = [
     "Evaluator",
@@ -56,6 +56,7 @@ __all__ = [
     "Proposal",
     "SearchBackend",
     "SearchSummary",
+    "TerrainOutcome",
     "eval_seed",
     "run_search",
 ]
@@ -64,11 +65,28 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
+class TerrainOutcome:
+    """One terrain's part of a multi-terrain evaluation (see :mod:`rgdsl.search.objectives`):
+    the terrain's label, its evaluator key, and its own result."""
+
+    terrain: str
+    evaluator: str
+    reward: float | None
+    reason: str = ""
+    wall_time: float = 0.0
+
+
+@dataclass(frozen=True)
 class Outcome:
-    """An evaluation's result: ``reward`` (``None`` = invalid design) and why it is invalid."""
+    """An evaluation's result: ``reward`` (``None`` = invalid design) and why it is invalid.
+
+    A multi-terrain evaluation's ``reward`` is the combination the backend learns from, and
+    ``parts`` its per-terrain results, each stored under its own evaluator identity.
+    """
 
     reward: float | None
     reason: str = ""
+    parts: tuple[TerrainOutcome, ...] = ()
 
     @property
     def valid(self) -> bool:
@@ -613,6 +631,7 @@ class _Driver:
             worker=p.worker,
             reused_from=p.reused_from,
             extra=order,
+            parts=p.outcome.parts,
         )
         p.record = False
 
@@ -640,8 +659,23 @@ class _Driver:
         worker: str,
         reused_from: int | None = None,
         extra: dict[str, Any] | None = None,
+        parts: tuple[TerrainOutcome, ...] = (),
     ) -> None:
         names = self.space.rule_names
+        terrains = tuple(
+            TerrainResult(
+                design_hash=prop.state.key,
+                terrain=part.terrain,
+                evaluator=part.evaluator,
+                eval_seed=seed,
+                reward=part.reward,
+                reason=part.reason,
+                eval_index=index,
+                wall_time=part.wall_time,
+                worker=worker,
+            )
+            for part in parts
+        )
         self.store.add_evaluation(
             EvaluationRecord(
                 eval_index=index,
@@ -659,7 +693,8 @@ class _Driver:
                     **{k: v for k, v in prop.info.items() if not k.startswith("_")},
                     **(extra or {}),
                 },
-            )
+            ),
+            terrains,
         )
 
     def checkpoint(self) -> None:

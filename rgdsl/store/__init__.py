@@ -4,8 +4,18 @@ from rgdsl.store.records import (
     Checkpoint,
     EvaluationRecord,
     SearchMeta,
+    TerrainResult,
     TrainingRecord,
+    evaluator_key,
 )
 from rgdsl.store.sqlite import Store
 
-__all__ = ["Checkpoint", "EvaluationRecord", "SearchMeta", "Store", "TrainingRecord"]
+__all__ = [
+    "Checkpoint",
+    "EvaluationRecord",
+    "SearchMeta",
+    "Store",
+    "TerrainResult",
+    "TrainingRecord",
+    "evaluator_key",
+]

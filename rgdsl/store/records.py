@@ -2,11 +2,19 @@
 
 A :class:`SearchMeta` identifies a search; resuming checks the stored one against the new one
 field by field (:meth:`SearchMeta.mismatches`), so a store is never continued by a different
-search. An :class:`EvaluationRecord` is written the moment its evaluation finishes.
+search. An :class:`EvaluationRecord` is written the moment its evaluation finishes, with one
+:class:`TerrainResult` per terrain it was simulated on.
+
+Per-terrain results are keyed by their single-terrain evaluator identity
+(:func:`evaluator_key`), not by the search: a multi-terrain evaluation is a set of
+single-terrain evaluations, so a design simulated on ``wall`` with the same evaluator settings
+and seed is the same result whichever search (or ``rgc eval-store``) asked for it, and a
+combined score is computed when the rows are read.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from datetime import UTC, datetime
@@ -17,7 +25,9 @@ __all__ = [
     "Checkpoint",
     "EvaluationRecord",
     "SearchMeta",
+    "TerrainResult",
     "TrainingRecord",
+    "evaluator_key",
     "now_iso",
 ]
 
@@ -87,6 +97,38 @@ class SearchMeta:
         if values.get("batch", 1) < 1:
             raise ValueError(f"key 'batch' holds {values['batch']}, not a batch size (>= 1)")
         return cls(**values)
+
+    def terrain_evaluators(self) -> list[tuple[str, dict[str, Any]]]:
+        """``[(terrain label, single-terrain evaluator identity)]`` of this search.
+
+        A multi-terrain search records ``evaluator_config = {"combine": ..., "terrains":
+        [{"terrain": label, "identity": {...}}, ...]}``; any other config is one terrain's,
+        ``meta.terrain``'s (every store written before multi-terrain searches existed).
+        """
+        parts = self.evaluator_config.get("terrains")
+        if isinstance(parts, list) and "combine" in self.evaluator_config:
+            out = []
+            for part in parts:
+                if not (
+                    isinstance(part, dict)
+                    and isinstance(part.get("terrain"), str)
+                    and isinstance(part.get("identity"), dict)
+                ):
+                    raise ValueError(
+                        "key 'evaluator_config' lists a terrain that is not "
+                        '{"terrain": NAME, "identity": {...}}'
+                    )
+                out.append((part["terrain"], part["identity"]))
+            if not out:
+                raise ValueError("key 'evaluator_config' lists no terrain")
+            return out
+        return [(self.terrain, self.evaluator_config)]
+
+    @property
+    def combine(self) -> str | None:
+        """The combination a multi-terrain search scores with (``None``: one terrain)."""
+        value = self.evaluator_config.get("combine")
+        return value if isinstance(value, str) and "terrains" in self.evaluator_config else None
 
     def mismatches(self, other: SearchMeta) -> list[str]:
         """Human-readable differences in the identity fields (empty when compatible)."""
@@ -162,6 +204,38 @@ class EvaluationRecord:
     finished_at: str = field(default_factory=now_iso)
     reused_from: int | None = None
     info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return self.reward is not None
+
+
+def evaluator_key(identity: dict[str, Any]) -> str:
+    """A short stable name of a single-terrain evaluator identity (its canonical JSON's
+    SHA-256, 16 hex digits): the key its results are stored under."""
+    return hashlib.sha256(_canon(identity).encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class TerrainResult:
+    """One design simulated on one terrain by one evaluator with one seed.
+
+    ``terrain`` is the label the store knows the evaluator by (``flat``, or a terrain file's
+    path as given); ``evaluator`` its :func:`evaluator_key`. ``eval_index`` is the search
+    evaluation the result was made for, ``None`` for one added later by ``rgc eval-store``.
+    ``reward`` is ``None`` for an invalid result, with ``reason``.
+    """
+
+    design_hash: str
+    terrain: str
+    evaluator: str
+    eval_seed: int
+    reward: float | None
+    reason: str = ""
+    eval_index: int | None = None
+    wall_time: float = 0.0
+    worker: str = ""
+    finished_at: str = field(default_factory=now_iso)
 
     @property
     def valid(self) -> bool:

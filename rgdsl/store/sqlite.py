@@ -14,6 +14,19 @@ Concurrency
 One writer at a time: a writing store holds an exclusive ``flock`` on the file for as long as it
 is open (released by the kernel if the process dies), so two searches cannot interleave rows in
 one store. Readers (``rgc results`` during a search) do not take it.
+
+Per-terrain results
+-------------------
+Schema 2 adds ``evaluators`` (each single-terrain evaluator identity the store holds results
+of, by :func:`~rgdsl.store.records.evaluator_key` and a terrain label) and ``terrain_results``
+(one row per design, evaluator and seed). An evaluation and its terrain rows are one
+transaction, so a SIGKILL never leaves a combined score without its parts. A one-terrain
+search's evaluation row is its terrain row too; the store writes that row itself.
+
+Schema 1 stores (before per-terrain results) stay readable: opened for writing (a resume,
+``rgc eval-store``) they are migrated in place in one transaction, filling the terrain rows
+from the evaluations; opened for reading they are left untouched and the same rows are built
+in temporary tables of the connection.
 """
 
 from __future__ import annotations
@@ -32,12 +45,37 @@ from rgdsl.store.records import (
     Checkpoint,
     EvaluationRecord,
     SearchMeta,
+    TerrainResult,
     TrainingRecord,
+    evaluator_key,
 )
 
 __all__ = ["SCHEMA_VERSION", "Store"]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+
+#: the schema versions this rgdsl opens (older ones are migrated, see the module docstring)
+READABLE_VERSIONS = (1, 2)
+
+_TERRAIN_SCHEMA = """
+CREATE {temp}TABLE IF NOT EXISTS evaluators (
+    key TEXT PRIMARY KEY,
+    terrain TEXT NOT NULL UNIQUE,
+    identity TEXT NOT NULL
+);
+CREATE {temp}TABLE IF NOT EXISTS terrain_results (
+    design_hash TEXT NOT NULL,
+    evaluator TEXT NOT NULL,
+    eval_seed INTEGER NOT NULL,
+    reward REAL,
+    reason TEXT NOT NULL DEFAULT '',
+    eval_index INTEGER,
+    wall_time REAL NOT NULL DEFAULT 0,
+    worker TEXT NOT NULL DEFAULT '',
+    finished_at TEXT NOT NULL,
+    PRIMARY KEY (design_hash, evaluator, eval_seed)
+);
+"""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -70,7 +108,7 @@ CREATE TABLE IF NOT EXISTS training (
     prediction_error REAL NOT NULL,
     epsilon REAL
 );
-"""
+""" + _TERRAIN_SCHEMA.format(temp="")
 
 #: what reading a damaged file raises (the sqlite3 module decodes TEXT values as UTF-8)
 _READ_ERRORS = (sqlite3.DatabaseError, UnicodeDecodeError)
@@ -80,6 +118,9 @@ _EVAL_COLUMNS = (
     "wall_time, worker, finished_at, reused_from, info"
 )
 _TRAINING_COLUMNS = "iteration, loss, prediction_error, epsilon"
+_TERRAIN_COLUMNS = (
+    "design_hash, evaluator, eval_seed, reward, reason, eval_index, wall_time, worker, finished_at"
+)
 
 #: the columns each table must have (checked on open: a store of another schema is refused)
 _TABLES = {
@@ -87,7 +128,16 @@ _TABLES = {
     "evaluations": tuple(_EVAL_COLUMNS.split(", ")),
     "checkpoints": ("next_index", "iterations_done", "backend", "created", "state"),
     "training": tuple(_TRAINING_COLUMNS.split(", ")),
+    "evaluators": ("key", "terrain", "identity"),
+    "terrain_results": tuple(_TERRAIN_COLUMNS.split(", ")),
 }
+#: a terrain_results row with its rowid and its evaluator's terrain label first
+_TERRAIN_SELECT = (
+    f"SELECT t.rowid, e.terrain, {', '.join('t.' + c for c in _TERRAIN_COLUMNS.split(', '))} "
+    "FROM terrain_results t JOIN evaluators e ON e.key = t.evaluator"
+)
+#: the tables a schema 1 store has
+_V1_TABLES = ("meta", "evaluations", "checkpoints", "training")
 
 
 def _lock(path: Path) -> int | None:
@@ -159,6 +209,7 @@ class Store:
         self._conn = conn
         self._lock_fd = lock_fd
         self._keep_checkpoints = 2
+        self._own_key: tuple[str | None] | None = None  # see _single_terrain_key
 
     # -- opening ------------------------------------------------------------------------
 
@@ -221,12 +272,20 @@ class Store:
                 r[0]
                 for r in store._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
             }
-            if not set(_TABLES) <= tables:
+            if not set(_V1_TABLES) <= tables:
                 raise StoreError(
                     f"{path}: not an rgdsl results store (an SQLite file without its tables). "
                     f"Pass the .sqlite file written by `rgc search --store`."
                 )
-            for table, columns in _TABLES.items():
+            version = store._meta_value("schema_version")
+            expected = _TABLES if version != 1 else {t: _TABLES[t] for t in _V1_TABLES}
+            for table, columns in expected.items():
+                if table not in tables:
+                    raise StoreError(
+                        f"{path}: not an rgdsl results store of schema {SCHEMA_VERSION}: it has "
+                        f"no table {table!r}. Pass the .sqlite file written by `rgc search "
+                        f"--store`."
+                    )
                 have = {r[1] for r in store._conn.execute(f"PRAGMA table_info({table})")}
                 missing = [c for c in columns if c not in have]
                 if missing:
@@ -235,19 +294,20 @@ class Store:
                         f"table {table!r} has no column {', '.join(map(repr, missing))}. Pass "
                         f"the .sqlite file written by `rgc search --store`."
                     )
-            version = store._meta_value("schema_version")
             if version is None:
                 raise StoreError(
                     f"{path}: not an rgdsl results store (its meta table has no schema "
                     f"version). Pass the .sqlite file written by `rgc search --store`."
                 )
-            if version != SCHEMA_VERSION:
+            if version not in READABLE_VERSIONS or isinstance(version, bool):
                 raise StoreError(
                     f"{path}: results store schema {version!r}, this rgdsl reads "
-                    f"{SCHEMA_VERSION}. Open it with the rgdsl version that wrote it, or start "
-                    f"a new search with a different --store."
+                    f"{', '.join(map(str, READABLE_VERSIONS))}. Open it with the rgdsl version "
+                    f"that wrote it, or start a new search with a different --store."
                 )
-            store.meta  # noqa: B018 - validate now rather than on first use
+            meta = store.meta  # validate now rather than on first use
+            if version == 1:
+                store._migrate(meta, temporary=not write)
         except _READ_ERRORS as err:
             store.close()
             raise _wrap(path, err) from err
@@ -361,8 +421,34 @@ class Store:
 
     # -- evaluations --------------------------------------------------------------------
 
-    def add_evaluation(self, rec: EvaluationRecord) -> None:
-        """Insert and commit one finished evaluation (idempotent on ``eval_index``)."""
+    def add_evaluation(
+        self, rec: EvaluationRecord, terrains: tuple[TerrainResult, ...] = ()
+    ) -> None:
+        """Insert and commit one finished evaluation (idempotent on ``eval_index``) with its
+        per-terrain results, in one transaction.
+
+        Without ``terrains``, a one-terrain search's evaluation is stored as its terrain's
+        result as well (the evaluation *is* that result); a multi-terrain search passes its
+        parts (an evaluation reused from an earlier one has none: the earlier one's rows are
+        the same results).
+        """
+        if not terrains:
+            key = self._single_terrain_key()
+            if key is not None:
+                terrains = (
+                    TerrainResult(
+                        design_hash=rec.design_hash,
+                        terrain=self.meta.terrain,
+                        evaluator=key,
+                        eval_seed=rec.eval_seed,
+                        reward=rec.reward,
+                        reason=rec.reason,
+                        eval_index=rec.eval_index,
+                        wall_time=rec.wall_time,
+                        worker=rec.worker,
+                        finished_at=rec.finished_at,
+                    ),
+                )
         values = (
             rec.eval_index,
             rec.iteration,
@@ -384,6 +470,8 @@ class Store:
                 f"VALUES ({', '.join('?' * 13)})",
                 values,
             )
+            for part in terrains:
+                self._insert_terrain(part)
 
     def iter_evaluations(self, *, start: int = 0) -> Iterator[EvaluationRecord]:
         """Evaluations with ``eval_index >= start`` in index order (lazily)."""
@@ -405,6 +493,107 @@ class Store:
             (design_hash, eval_seed),
         )
         return None if row is None else _record(self.path, row)
+
+    # -- per-terrain results ------------------------------------------------------------
+
+    def _single_terrain_key(self) -> str | None:
+        """The evaluator key of a one-terrain search (``None`` for a multi-terrain one)."""
+        if self._own_key is None:
+            meta = self.meta
+            single = meta.combine is None
+            self._own_key = (evaluator_key(meta.terrain_evaluators()[0][1]) if single else None,)
+        return self._own_key[0]
+
+    def register_evaluator(self, terrain: str, identity: dict[str, Any]) -> str:
+        """Record that this store holds results of ``identity`` under the label ``terrain``
+        and return its key (idempotent). StoreError if the label already names another
+        evaluator (the same terrain name with other settings, or an edited terrain file)."""
+        key = evaluator_key(identity)
+        with self._transaction():
+            _register(self._conn, self.path, terrain, identity)
+        return key
+
+    def evaluators(self) -> list[tuple[str, str, dict[str, Any]]]:
+        """``[(terrain label, key, identity)]`` in the order they were added (the search's own
+        terrains first)."""
+        out = []
+        for key, terrain, identity in self._rows(
+            "SELECT key, terrain, identity FROM evaluators ORDER BY rowid"
+        ):
+            try:
+                ident = _json_object(identity, "identity")
+                out.append((_text(terrain, "terrain"), _text(key, "key"), ident))
+            except _Bad as err:
+                raise _damaged_row(self.path, "evaluators", "key", key, err) from None
+        return out
+
+    def add_terrain_result(self, result: TerrainResult) -> None:
+        """Insert and commit one result (idempotent: the first one of a design, evaluator and
+        seed stays). Its evaluator must be registered."""
+        with self._transaction():
+            self._insert_terrain(result)
+
+    def _insert_terrain(self, r: TerrainResult) -> None:
+        self._conn.execute(
+            f"INSERT OR IGNORE INTO terrain_results ({_TERRAIN_COLUMNS}) "
+            f"VALUES ({', '.join('?' * 9)})",
+            (
+                r.design_hash,
+                r.evaluator,
+                r.eval_seed,
+                r.reward,
+                r.reason,
+                r.eval_index,
+                r.wall_time,
+                r.worker,
+                r.finished_at,
+            ),
+        )
+
+    def iter_terrain_results(self) -> Iterator[TerrainResult]:
+        """Every per-terrain result, by evaluator (in :meth:`evaluators` order), then by the
+        evaluation it was made for (those added later last, in the order they were added)."""
+        for row in self._rows(
+            _TERRAIN_SELECT + " ORDER BY e.rowid, t.eval_index IS NULL, t.eval_index, t.rowid"
+        ):
+            yield _terrain_record(self.path, row)
+
+    def find_terrain_result(
+        self, design_hash: str, evaluator: str, eval_seed: int
+    ) -> TerrainResult | None:
+        """The stored result of a design on one evaluator with one seed, if any."""
+        row = self._one(
+            _TERRAIN_SELECT + " WHERE t.design_hash = ? AND t.evaluator = ? AND t.eval_seed = ?",
+            (design_hash, evaluator, eval_seed),
+        )
+        return None if row is None else _terrain_record(self.path, row)
+
+    def _migrate(self, meta: SearchMeta, *, temporary: bool) -> None:
+        """Bring a schema 1 store to schema 2: its evaluations become its one terrain's
+        results. In place, in one transaction (a kill leaves schema 1), when writing; in
+        temporary tables that only this connection sees when reading."""
+        (terrain, identity), *_ = meta.terrain_evaluators()
+        key = evaluator_key(identity)
+        fill = (
+            f"INSERT OR IGNORE INTO {{db}}terrain_results ({_TERRAIN_COLUMNS}) "
+            f"SELECT design_hash, ?, eval_seed, reward, reason, eval_index, wall_time, worker, "
+            f"finished_at FROM main.evaluations ORDER BY eval_index"
+        )
+        if temporary:
+            for statement in filter(str.strip, _TERRAIN_SCHEMA.format(temp="TEMP ").split(";")):
+                self._conn.execute(statement)
+            _register(self._conn, self.path, terrain, identity, db="temp.")
+            self._conn.execute(fill.format(db="temp."), (key,))
+            return
+        with self._transaction():
+            for statement in filter(str.strip, _TERRAIN_SCHEMA.format(temp="").split(";")):
+                self._conn.execute(statement)
+            _register(self._conn, self.path, terrain, identity)
+            self._conn.execute(fill.format(db="main."), (key,))
+            self._conn.execute(
+                "UPDATE meta SET value = ? WHERE key = 'schema_version'",
+                (json.dumps(SCHEMA_VERSION),),
+            )
 
     # -- checkpoints and training -------------------------------------------------------
 
@@ -540,6 +729,12 @@ def _initialised_copy(path: Path, meta: SearchMeta) -> tuple[Path, int | None]:
                 conn.execute(statement)
             rows = {**meta.to_rows(), "schema_version": json.dumps(SCHEMA_VERSION)}
             conn.executemany("INSERT INTO meta VALUES (?, ?)", rows.items())
+            try:
+                evaluators = meta.terrain_evaluators()
+            except ValueError as err:
+                raise StoreError(f"{path}: cannot create the results store: {err}") from None
+            for terrain, identity in evaluators:
+                _register(conn, path, terrain, identity)
             conn.execute("COMMIT")
         finally:
             conn.close()
@@ -550,6 +745,46 @@ def _initialised_copy(path: Path, meta: SearchMeta) -> tuple[Path, int | None]:
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
+
+
+def _register(
+    conn: sqlite3.Connection, path: Path, terrain: str, identity: dict[str, Any], db: str = ""
+) -> None:
+    """Add the evaluator ``identity`` as ``terrain`` (inside the caller's transaction)."""
+    key = evaluator_key(identity)
+    row = conn.execute(f"SELECT key FROM {db}evaluators WHERE terrain = ?", (terrain,)).fetchone()
+    if row is not None:
+        if row[0] != key:
+            raise StoreError(
+                f"{path}: the store already holds results for terrain {terrain!r} under other "
+                f"evaluator settings (its terrain file, profile, --set overrides or actuator "
+                f"differ), so new results cannot join them. Use the store's own settings, or "
+                f"give the terrain file a new name."
+            )
+        return
+    conn.execute(
+        f"INSERT OR IGNORE INTO {db}evaluators (key, terrain, identity) VALUES (?, ?, ?)",
+        (key, terrain, json.dumps(identity, sort_keys=True)),
+    )
+
+
+def _terrain_record(path: Path, row: tuple[Any, ...]) -> TerrainResult:
+    """A terrain_results row (after its rowid and evaluator label), every column checked."""
+    try:
+        return TerrainResult(
+            design_hash=_text(row[2], "design_hash"),
+            terrain=_text(row[1], "terrain"),
+            evaluator=_text(row[3], "evaluator"),
+            eval_seed=_int(row[4], "eval_seed"),
+            reward=None if row[5] is None else _real(row[5], "reward"),
+            reason=_text(row[6], "reason"),
+            eval_index=None if row[7] is None else _int(row[7], "eval_index"),
+            wall_time=_real(row[8], "wall_time"),
+            worker=_text(row[9], "worker"),
+            finished_at=_text(row[10], "finished_at"),
+        )
+    except _Bad as err:
+        raise _damaged_row(path, "terrain_results", "rowid", row[0], err) from None
 
 
 def _claim_and_replace(temp: Path, path: Path, link_error: OSError) -> None:

@@ -25,7 +25,7 @@ from rgdsl.diag import StoreError
 from rgdsl.store import EvaluationRecord, SearchMeta, Store
 
 TRIALS = 20
-TABLES = {"meta", "evaluations", "checkpoints", "training"}
+TABLES = {"meta", "evaluations", "checkpoints", "training", "evaluators", "terrain_results"}
 
 
 def _meta() -> SearchMeta:
