@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass, fields, replace
 from typing import Any, Literal
 
+from rgdsl.vectors import Vec3
+
 __all__ = [
     "BODY_RADIUS",
     "JOINT_FIELDS",
@@ -36,7 +38,6 @@ def is_body_radius(radius: float) -> bool:
     return abs(radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
 
 
-Vec3 = tuple[float, float, float]
 Shape = Literal["capsule", "cylinder"]
 JointType = Literal["fixed", "hinge", "free"]
 ControlMode = Literal["position", "velocity"]

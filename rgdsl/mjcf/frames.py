@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import math
 
-from rgdsl.robot.quaternion import Quat, Vec3, quat_conj, quat_mul, quat_rotate
+from rgdsl.robot.quaternion import quat_conj, quat_mul, quat_rotate
+from rgdsl.vectors import Quat, Vec3
 
 __all__ = [
     "BULLET_TO_MUJOCO",

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rgdsl.mjcf.frames import Quat, Vec3
 from rgdsl.robot.model import Link
+from rgdsl.vectors import Quat, Vec3
 
 __all__ = ["composite_inertia", "link_inertia"]
 

@@ -15,10 +15,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Link", "Robot"]
+from rgdsl.vectors import Quat, Vec3
 
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
+__all__ = ["Link", "Robot"]
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-__all__ = ["Quat", "Vec3", "quat_conj", "quat_mul", "quat_rotate"]
+from rgdsl.vectors import Quat, Vec3
 
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
+__all__ = ["quat_conj", "quat_mul", "quat_rotate"]
 
 
 def quat_mul(a: Sequence[float], b: Sequence[float]) -> Quat:

@@ -30,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from rgdsl.robot.quaternion import Quat, Vec3, quat_conj, quat_mul, quat_rotate
+from rgdsl.robot.quaternion import quat_conj, quat_mul, quat_rotate
+from rgdsl.vectors import Quat, Vec3
 
 __all__ = ["CONTROL_MODES", "FEATURE_BASE_WIDTH", "JOINT_TYPES", "SHAPES", "robot_features"]
 
