@@ -317,7 +317,7 @@ def timelapse_camera(
     camera.azimuth = config.azimuth
     camera.elevation = config.elevation
     camera.distance = config.distance or max(
-        MIN_DISTANCE_M / 2.0,
+        MIN_DISTANCE_M,  # a robot that stays put is drawn at the scale of a still
         fit_distance(
             points,
             np.zeros(len(points)),

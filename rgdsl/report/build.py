@@ -17,7 +17,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from rgdsl.diag import RgError
+from rgdsl.diag import ConfigError, RgError
 from rgdsl.report.contents import RunContents, read_run, terrain_rows, top_designs
 from rgdsl.report.figures import learning_curves_png, reward_curve_png
 from rgdsl.report.gaits import (
@@ -44,6 +44,13 @@ class ReportOptions:
     gaits: int = 3
     pictures: PictureSize = field(default_factory=PictureSize)
     render: bool = True
+
+    def __post_init__(self) -> None:
+        if self.top < 0 or self.gaits < 0 or self.pictures.frames < 1:
+            raise ConfigError(
+                f"a report needs top >= 0, gaits >= 0 and frames >= 1, got top={self.top}, "
+                f"gaits={self.gaits}, frames={self.pictures.frames}"
+            )
 
 
 def _number(value: float | None, digits: int = 4) -> str:
@@ -255,7 +262,8 @@ def build_report(
     say = progress or (lambda _message: None)
     run = read_run(path)
     sections = [_configuration(run), _rewards(run), _terrains(run)]
-    sections.append(_designs(run, options, say))
+    if options.top > 0:
+        sections.append(_designs(run, options, say))
     pareto = _pareto(run, options)
     if pareto is not None:
         sections.append(pareto)
