@@ -16,7 +16,7 @@ from rgdsl.envs.reward import forward_reward
 if TYPE_CHECKING:
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.robot.model import Robot
-    from rgdsl.terrain.format import Terrain
+    from rgdsl.terrain.model import Terrain
 
 __all__ = ["RobotEnv", "forward_reward", "load_robot", "make_env"]
 

@@ -21,7 +21,7 @@ from rgdsl.robot.model import Robot
 if TYPE_CHECKING:
     import mujoco
 
-    from rgdsl.terrain.format import Terrain
+    from rgdsl.terrain.model import Terrain
 
 __all__ = [
     "InvalidDesign",

@@ -11,6 +11,7 @@ __all__ = [
     "SELF_PENETRATION_TOLERANCE",
     "TIMESTEP",
     "TORSIONAL_FRICTION",
+    "contact_friction",
 ]
 
 #: One fixed step of 1/240 s, one substep (the original's default).
@@ -29,6 +30,18 @@ CONE: str = "pyramidal"
 NOSLIP_ITERATIONS: int = 0
 TORSIONAL_FRICTION: float = 0.005
 ROLLING_FRICTION: float = 0.0001
+
 #: A self-contact counts as a penetration when its distance is below minus this (metres):
 #: capsules that merely touch (distance 0 up to rounding) are not a self-collision.
 SELF_PENETRATION_TOLERANCE: float = 1e-6
+
+
+def contact_friction(terrain_friction: float, link_friction: float) -> float:
+    """The sliding friction of a robot–terrain contact: the original's *product* of the two
+    factors (Bullet multiplies), where MuJoCo would take the larger one. The one place the
+    rule is written; the terrain geoms and the per-link contact pairs both use it.
+
+    >>> round(contact_friction(0.5, 0.9), 12)
+    0.45
+    """
+    return terrain_friction * link_friction

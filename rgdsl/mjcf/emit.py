@@ -40,15 +40,17 @@ from rgdsl.mjcf.constants import (
     ROLLING_FRICTION,
     TIMESTEP,
     TORSIONAL_FRICTION,
+    contact_friction,
 )
-from rgdsl.mjcf.frames import ROOT_QUAT, Quat, Vec3, quat_conj, quat_rotate, transform_compose
+from rgdsl.mjcf.frames import ROOT_QUAT, quat_conj, quat_rotate, transform_compose
 from rgdsl.mjcf.inertia import composite_inertia
 from rgdsl.robot.model import Link, Robot
+from rgdsl.vectors import Quat, Vec3
 
 if TYPE_CHECKING:
     import mujoco
 
-    from rgdsl.terrain.format import Terrain
+    from rgdsl.terrain.model import Terrain
 
 __all__ = ["MAX_MJCF_LINKS", "Placement", "emit", "link_poses", "to_spec", "to_xml_string"]
 
@@ -64,7 +66,6 @@ _ORIGIN: Vec3 = (0.0, 0.0, 0.0)
 #: contype / conaffinity bits: robot geoms collide with each other and with terrain geoms.
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 1, 1
 MODEL_NAME = "rgdsl_robot"
-_CONTACT = {"condim": CONDIM, "torsional": TORSIONAL_FRICTION, "rolling": ROLLING_FRICTION}
 
 
 def to_spec(
@@ -313,17 +314,17 @@ def _set_bullet_gains(
 
 
 def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:
-    from rgdsl.terrain.build import add_terrain
+    from rgdsl.mjcf.terrain import add_terrain
 
     frictions = sorted({link.friction for link in robot.links})
     if len(frictions) == 1:
-        add_terrain(spec, terrain, link_friction=frictions[0], **_CONTACT)
+        add_terrain(spec, terrain, link_friction=frictions[0])
         return
     # Links disagree: one explicit contact pair per (link, terrain geom) carries each product.
-    add_terrain(spec, terrain, link_friction=None, collide=False, **_CONTACT)
+    add_terrain(spec, terrain, link_friction=None, collide=False)
     for link in robot.links:
         for box in terrain.boxes:
-            mu = terrain.friction * link.friction
+            mu = contact_friction(terrain.friction, link.friction)
             spec.add_pair(
                 geomname1=names.geom_name(link.index),
                 geomname2=names.terrain_geom_name(box.name),

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from rgdsl.robot.model import Robot
-from rgdsl.terrain.build import TERRAIN_PREFIX
 
 __all__ = [
     "ROOT_JOINT",
@@ -36,6 +35,9 @@ __all__ = [
     "rigid_groups",
     "terrain_geom_name",
 ]
+
+#: MJCF geom name of a terrain box: this prefix + the box name.
+TERRAIN_PREFIX = "terrain_"
 
 ROOT_JOINT = "root"
 TRACK_CAMERA = "track"

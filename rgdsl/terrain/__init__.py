@@ -1,4 +1,8 @@
-"""Terrains: declarative TOML files compiled to static MuJoCo boxes (original-semantics §5).
+"""Terrains: declarative TOML files compiled to static boxes (docs/compatibility.md, "Terrains").
+
+Stages: ``format`` (the file, validated) → ``generators`` (the original's seeded terrains as
+boxes) → ``model`` (:class:`Terrain`, :class:`Box`). Turning the boxes into MuJoCo geoms is
+the simulation's business: :func:`rgdsl.mjcf.terrain.add_terrain`.
 
 Shipped terrains (``flat``, ``frozen_lake``, ``ridged``, ``gap``, ``stepped``, ``wall``) are
 found by name; any path to a ``.toml`` file works too. See ``docs/terrains.md``.
@@ -9,10 +13,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from rgdsl.diag import ConfigError, TerrainError
-from rgdsl.terrain.build import add_terrain
-from rgdsl.terrain.format import MAX_TERRAIN_BYTES, Box, Terrain, parse_terrain
+from rgdsl.terrain.format import MAX_TERRAIN_BYTES, parse_terrain
+from rgdsl.terrain.model import Box, Terrain
 
-__all__ = ["Box", "Terrain", "add_terrain", "list_terrains", "load_terrain", "parse_terrain"]
+__all__ = ["Box", "Terrain", "list_terrains", "load_terrain", "parse_terrain"]
 
 
 def load_terrain(name_or_path: str | Path) -> Terrain:

@@ -21,10 +21,11 @@ from __future__ import annotations
 import math
 import re
 import tomllib
-from dataclasses import dataclass, field
 from typing import Any
 
 from rgdsl.diag import Diagnostic, Severity, Span, TerrainError
+from rgdsl.terrain.generators import generate_boxes
+from rgdsl.terrain.model import DEFAULT_COLOR, Box, Terrain
 
 __all__ = [
     "GENERATORS",
@@ -34,8 +35,6 @@ __all__ = [
     "MAX_TERRAIN_BYTES",
     "MIN_HALF_EXTENT",
     "SCHEMA",
-    "Box",
-    "Terrain",
     "parse_terrain",
 ]
 
@@ -50,54 +49,6 @@ MAX_COORDINATE = 10_000.0
 MIN_HALF_EXTENT = 1e-4
 #: Largest ``[control] horizon``: the bound of ``MPPIConfig.horizon`` (rgdsl.control.config).
 MAX_HORIZON = 1024
-
-Vec3 = tuple[float, float, float]
-Rgba = tuple[float, float, float, float]
-
-DEFAULT_COLOR: Rgba = (0.55, 0.55, 0.5, 1.0)
-
-
-@dataclass(frozen=True)
-class Box:
-    """A static box: centre and half extents in metres, MuJoCo frame."""
-
-    name: str
-    center: Vec3
-    half_extents: Vec3
-    rgba: Rgba = DEFAULT_COLOR
-
-
-@dataclass(frozen=True)
-class Terrain:
-    """A compiled terrain: every box placed, every random draw made.
-
-    ``friction`` is the terrain's factor of the original's friction product; the effective
-    robot–terrain coefficient is ``friction × link.friction`` (0.5 × 0.9 = 0.45).
-    ``horizon`` is the MPPI horizon hint of the ``[control]`` section, ``None`` if absent.
-    """
-
-    name: str
-    description: str
-    friction: float
-    seed: int
-    boxes: tuple[Box, ...]
-    horizon: int | None = None
-    source: str = "<string>"
-    parameters: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
-
-    def effective_friction(self, link_friction: float = 0.9) -> float:
-        return self.friction * link_friction
-
-    @property
-    def top_at_start(self) -> float:
-        """Height of the highest box top under x = 0 (where the robot's front starts)."""
-        tops = [
-            b.center[2] + b.half_extents[2]
-            for b in self.boxes
-            if abs(b.center[0]) <= b.half_extents[0] and abs(b.center[1]) <= b.half_extents[1]
-        ]
-        return max(tops) if tops else 0.0
-
 
 # --- schema ---------------------------------------------------------------------------------
 # kind: "float" (number), "int", "str", "vec3" (3 numbers), "color" (3 or 4 numbers in [0, 1]),
@@ -352,8 +303,6 @@ def _convert(kind: str, value: Any) -> Any:
 
 def parse_terrain(text: str, *, path: str = "<string>", name: str | None = None) -> Terrain:
     """Parse and validate terrain TOML ``text``; raises :class:`TerrainError` on any problem."""
-    from rgdsl.terrain.build import generate_boxes
-
     if len(text) > MAX_TERRAIN_BYTES:
         diag = Diagnostic(
             CODE_VALUE,

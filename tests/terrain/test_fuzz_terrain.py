@@ -22,7 +22,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rgdsl.diag import TerrainError
-from rgdsl.terrain import add_terrain, parse_terrain
+from rgdsl.mjcf.terrain import add_terrain
+from rgdsl.terrain import parse_terrain
 
 TERRAINS = Path(__file__).resolve().parents[2] / "terrains"
 FILES = sorted((p.stem, p.read_text()) for p in TERRAINS.glob("*.toml"))

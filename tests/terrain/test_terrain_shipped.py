@@ -75,7 +75,6 @@ def test_flat_floors_have_their_top_at_zero(name: str, friction: float, half: tu
     (floor,) = terrain.boxes
     assert floor.half_extents == half and top(floor) == 0.0
     assert terrain.friction == friction
-    assert terrain.effective_friction() == pytest.approx(friction * 0.9)
 
 
 def test_frozen_lake_is_ice_coloured() -> None:

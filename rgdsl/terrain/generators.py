@@ -1,4 +1,4 @@
-"""Terrain generators (the original's seeded task terrains) and terrain → MJCF geometry.
+"""Terrain generators: the original's seeded task terrains as boxes.
 
 Each generator reproduces one of the original's ``tasks.py`` terrains in MuJoCo's frame
 (original (x, y, z) → MuJoCo (x, −z, y); original-semantics §5). Draws come from
@@ -9,27 +9,13 @@ the original's seed-0 coordinates.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from rgdsl.terrain.format import Box, Terrain
+from rgdsl.terrain.model import Box
 
-if TYPE_CHECKING:
-    import mujoco
-
-__all__ = [
-    "TERRAIN_CONAFFINITY",
-    "TERRAIN_CONTYPE",
-    "TERRAIN_PREFIX",
-    "add_terrain",
-    "generate_boxes",
-]
-
-#: Terrain geoms collide with robot geoms (contype 1) but not with each other.
-TERRAIN_CONTYPE, TERRAIN_CONAFFINITY = 2, 1
-#: MJCF geom name of a terrain box: this prefix + the box name.
-TERRAIN_PREFIX = "terrain_"
+__all__ = ["generate_boxes"]
 
 
 def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
@@ -134,41 +120,3 @@ def _slalom(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
 
 
 _GENERATORS = {"ridges": _ridges, "gaps": _gaps, "steps": _steps, "slalom": _slalom}
-
-
-def add_terrain(
-    spec: mujoco.MjSpec,
-    terrain: Terrain,
-    *,
-    link_friction: float | None = 0.9,
-    collide: bool = True,
-    condim: int = 3,
-    torsional: float = 0.005,
-    rolling: float = 0.0001,
-) -> None:
-    """Add ``terrain``'s boxes to ``spec``'s world body as static geoms named ``terrain_<box>``.
-
-    MuJoCo combines two geoms' friction with max, the original with a product. With
-    ``link_friction`` given (all robot links share it), every terrain geom gets the product
-    ``terrain.friction × link_friction`` and contact priority 1, so MuJoCo uses exactly that
-    value for robot–terrain contacts. ``collide=False`` turns the automatic contacts off (the
-    caller then adds explicit ``<pair>``s, e.g. when links differ in friction). ``condim``,
-    ``torsional`` and ``rolling`` are the remaining contact parameters (sliding friction only,
-    by default, as in Bullet).
-    """
-    import mujoco
-
-    mu = terrain.friction if link_friction is None else terrain.friction * link_friction
-    for box in terrain.boxes:
-        geom = spec.worldbody.add_geom(
-            name=TERRAIN_PREFIX + box.name,
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            pos=box.center,
-            size=box.half_extents,
-            rgba=box.rgba,
-        )
-        geom.friction = (mu, torsional, rolling)
-        geom.condim = condim
-        geom.priority = 1
-        geom.contype = TERRAIN_CONTYPE if collide else 0
-        geom.conaffinity = TERRAIN_CONAFFINITY if collide else 0
