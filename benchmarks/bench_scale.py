@@ -26,8 +26,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from rgdsl.cli.cmd_search import SimEvaluator
-
+from rgdsl.app.evaluator import SimEvaluator
 from rgdsl.lang import load_grammar
 from rgdsl.search import GrammarSpace, Outcome, get_backend, run_search
 from rgdsl.search.base import _run_one

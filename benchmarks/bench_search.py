@@ -34,8 +34,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rgdsl.cli.cmd_search import SimEvaluator
 
+from rgdsl.app.evaluator import SimEvaluator
 from rgdsl.lang import load_grammar
 from rgdsl.search import GrammarSpace, get_backend, run_search
 from rgdsl.store import SearchMeta, Store

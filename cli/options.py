@@ -7,11 +7,29 @@ A value outside them is a usage error (exit 2) naming the option and the range, 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, TypeVar
+
 import click
 
 from rgdsl.lang.lower import MAX_STEPS_LIMIT
 
-__all__ = ["MAX_SEED", "MAX_STEPS_LIMIT", "SEED", "STEPS", "WORKERS", "actuator_option"]
+__all__ = [
+    "MAX_SEED",
+    "MAX_STEPS_LIMIT",
+    "SEED",
+    "STEPS",
+    "WORKERS",
+    "actuator_option",
+    "compose",
+    "execution_options",
+    "profile_option",
+    "sets_option",
+    "terrain_option",
+    "threads_option",
+]
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 #: Seeds are stored with every result and seed each MPPI update (seed + sample): 31 bits keep
 #: them exact everywhere (SQLite, JSON, numpy, the original's C++ ints).
@@ -37,4 +55,92 @@ actuator_option = click.option(
     default="bullet",
     show_default=True,
     help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
+)
+
+
+def profile_option(help: str) -> Callable[[F], F]:
+    """``--profile``: an MPPI profile by name, the choices read from the profiles table
+    (:data:`rgdsl.control.profiles.PROFILES`), so a new profile is offered everywhere."""
+    from rgdsl.control.profiles import PROFILES
+
+    return click.option(
+        "--profile",
+        type=click.Choice(list(PROFILES)),
+        default="paper",
+        show_default=True,
+        help=help,
+    )
+
+
+#: ``--set FIELD=VALUE``: an MPPI config field (:mod:`rgdsl.app.assignments`), repeatable.
+sets_option = click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="FIELD=VALUE",
+    help="Override an MPPI config field, e.g. --set horizon=32 (repeatable).",
+)
+
+#: ``--terrain``: a shipped terrain name or a terrain .toml path.
+terrain_option = click.option(
+    "--terrain", default="flat", show_default=True, help="Terrain name or file."
+)
+
+
+def threads_option(help: str, limit: click.IntRange = WORKERS) -> Callable[[F], F]:
+    """``--threads``: MuJoCo threads per evaluation. ``-j`` always counts jobs (evaluations
+    at once, in worker processes), never threads. ``rgc search`` checks its own limit (jobs ×
+    threads against the machine's cores, with the fix), so it passes a looser ``limit``."""
+    return click.option("--threads", type=limit, default=None, help=help)
+
+
+def compose(*decorators: Callable[[F], F]) -> Callable[[F], F]:
+    """One decorator applying ``decorators`` in the order they are listed (as if stacked)."""
+
+    def apply(f: F) -> F:
+        for decorator in reversed(decorators):
+            f = decorator(f)
+        return f
+
+    return apply
+
+
+#: Where and how a search's evaluations run: ``--executor``, ``--threads``, ``--retries``,
+#: ``--eval-timeout`` and ``--async`` (their meaning: :mod:`rgdsl.app.search_job`).
+execution_options = compose(
+    click.option(
+        "--executor",
+        default="process",
+        show_default=True,
+        help="Where evaluations run: an rgdsl.executors plug-in (process, ray, ...). "
+        "With ray and RAY_ADDRESS set, evaluations go to that Ray cluster.",
+    ),
+    threads_option(
+        "MuJoCo threads per evaluation (default: cores // -j locally, 1 on Ray); "
+        "-j × --threads may not exceed this machine's cores with --executor process.",
+        limit=click.IntRange(min=1),
+    ),
+    click.option(
+        "--retries",
+        type=click.IntRange(min=0),
+        default=2,
+        show_default=True,
+        help="Run an evaluation whose worker died (killed, out of memory, segfault, lost node) "
+        "again up to this many times before recording it as failed.",
+    ),
+    click.option(
+        "--eval-timeout",
+        type=click.FloatRange(min=0, min_open=True),
+        default=None,
+        metavar="SECONDS",
+        help="Record an evaluation taking longer as failed (timed out) and replace its worker "
+        "(default: no limit).",
+    ),
+    click.option(
+        "--async",
+        "asynchronous",
+        is_flag=True,
+        help="Propose a new design as soon as any evaluation finishes instead of waiting for "
+        "the whole batch (keeps every worker busy; see docs/search.md on reproducibility).",
+    ),
 )

@@ -1,7 +1,8 @@
 """The pipeline's import direction: a lower stage never imports a higher one.
 
-text → grammar → design → robot → MJCF → evaluation → search; ``cli`` sits on top and nothing
-imports it. Checked statically from each module's import statements, so the test is cheap and
+text → grammar → design → robot → MJCF → evaluation → search; ``app`` (the composition layer)
+may import every stage and no stage imports it; ``cli`` sits on top of both and nothing imports
+it. Checked statically from each module's import statements, so the test is cheap and
 catches a shortcut the moment it is written.
 """
 
@@ -53,6 +54,8 @@ FORBIDDEN: dict[str, set[str]] = {
     "store": {"exec", "mjcf", "control", "search", "cli"},
     # the language server: a top layer beside the CLI, on the front end only
     "lsp": {"robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
+    # the composition layer: every stage below it, nothing above it
+    "app": {"cli", "lsp"},
 }
 
 
@@ -81,6 +84,22 @@ def test_package_respects_the_pipeline_direction(package: str) -> None:
         for dep in _imports(f) & FORBIDDEN[package]
     }
     assert not offenders, sorted(offenders)
+
+
+def test_no_stage_imports_the_application_layer() -> None:
+    """``rgdsl.app`` composes the stages; a stage that imported it would run in a circle."""
+    offenders = {
+        str(f.relative_to(ROOT.parent))
+        for f in ROOT.rglob("*.py")
+        if "app" not in f.relative_to(ROOT).parts and "app" in _imports(f)
+    }
+    assert not offenders, sorted(offenders)
+
+
+def test_the_search_command_runs_the_search_job_of_the_application_layer() -> None:
+    """The CLI holds no search logic of its own: it builds its job with ``rgdsl.app``."""
+    cli = ROOT.parent / "cli" / "cmd_search.py"
+    assert "app" in _imports(cli) and "store" not in _imports(cli)
 
 
 def test_nothing_in_the_library_imports_the_language_server() -> None:

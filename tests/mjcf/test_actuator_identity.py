@@ -11,7 +11,7 @@ from rgdsl.mjcf import ActuatorConfig
 
 
 def test_two_actuator_models_give_two_store_identities() -> None:
-    from rgdsl.cli.cmd_search import SimEvaluator
+    from rgdsl.app.evaluator import SimEvaluator
 
     bullet = SimEvaluator("flat", "quick", actuator="bullet").identity()
     servo = SimEvaluator("flat", "quick", actuator="servo").identity()
@@ -22,9 +22,8 @@ def test_two_actuator_models_give_two_store_identities() -> None:
 
 def test_the_contact_model_is_part_of_the_store_identity(monkeypatch) -> None:
     """Results simulated with another friction cone are never reused for this one."""
-    from rgdsl.cli.cmd_search import SimEvaluator
-
     import rgdsl.mjcf.constants as constants
+    from rgdsl.app.evaluator import SimEvaluator
 
     pyramid = SimEvaluator("flat", "quick").identity()
     assert pyramid["contact"] == {"cone": "pyramidal", "noslip_iterations": 0}

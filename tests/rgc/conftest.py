@@ -33,7 +33,7 @@ def inputs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
         from rgdsl.search import Outcome
 
         mp.setattr(
-            "rgdsl.cli.cmd_search.SimEvaluator.__call__",
+            "rgdsl.app.evaluator.SimEvaluator.__call__",
             lambda self, state, seed: Outcome(float(len(state.graph)) / 10.0, ""),
         )
         out = rgc(

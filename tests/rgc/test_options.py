@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 from cli_helpers import rgc
-from rgdsl.cli.cmd_search import parse_options
 
+from rgdsl.app.assignments import typed_assignments
 from rgdsl.diag import ConfigError
 from rgdsl.search.mcts import MCTSConfig
 from rgdsl.search.random_search import RandomSearchConfig
@@ -26,7 +26,7 @@ def nothing_simulates(monkeypatch: pytest.MonkeyPatch) -> None:
         raise AssertionError("an evaluation ran although an option is nonsense")
 
     monkeypatch.setattr("rgdsl.exec.evaluate", refuse)
-    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", refuse)
+    monkeypatch.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", refuse)
 
 
 def _usage_error(result: object, option: str) -> None:
@@ -72,7 +72,7 @@ def test_a_backend_setting_below_its_bound_is_refused_before_the_search(tmp_path
 
 def test_a_huge_number_is_a_clear_error_not_a_traceback() -> None:
     with pytest.raises(ConfigError, match="'max_tries' must be an integer"):
-        parse_options(("max_tries=" + "9" * 5000,), MCTSConfig)
+        typed_assignments(("max_tries=" + "9" * 5000,), MCTSConfig, "--option")
 
 
 def test_bounds_hold_however_the_config_is_built() -> None:
@@ -96,7 +96,7 @@ def test_an_open_bound_refuses_its_end() -> None:
 def test_a_boolean_option_reads_the_usual_spellings_of_false(text: str) -> None:
     from rgdsl.search.ghs import ghs
 
-    values = parse_options((f"prune_unfinishable={text}",), ghs.GHSConfig)
+    values = typed_assignments((f"prune_unfinishable={text}",), ghs.GHSConfig, "--option")
     assert values == {"prune_unfinishable": False}
 
 

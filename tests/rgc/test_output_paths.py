@@ -98,7 +98,7 @@ def nothing_simulates(monkeypatch: pytest.MonkeyPatch) -> None:
         raise AssertionError("an evaluation ran although the output path is bad")
 
     monkeypatch.setattr("rgdsl.exec.evaluate", refuse)
-    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", refuse)
+    monkeypatch.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", refuse)
 
 
 def _refused(result: object, option: str, out: Path, words: str) -> None:

@@ -323,7 +323,7 @@ def test_an_async_search_records_its_mode_and_resumes_only_in_it(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(
-        "rgdsl.cli.cmd_search.SimEvaluator.__call__",
+        "rgdsl.app.evaluator.SimEvaluator.__call__",
         lambda self, state, seed: Outcome(len(state.rules) / 10.0, ""),
     )
     store = str(tmp_path / "s.sqlite")

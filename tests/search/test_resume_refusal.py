@@ -47,7 +47,7 @@ def test_a_key_only_one_side_has_is_named() -> None:
 def test_resuming_with_another_profile_names_the_profile(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+    monkeypatch.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", _stub_reward)
     store = str(tmp_path / "run.sqlite")
     args = ["search", "standard", "--algo", "random", "-n", "1", "--store", store]
     assert CliRunner().invoke(main, args).exit_code == 0

@@ -24,7 +24,7 @@ def _stub_reward(self, state, seed: int) -> Outcome:
 
 @pytest.fixture
 def stub_evaluator(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+    monkeypatch.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", _stub_reward)
 
 
 def _run(*args: str) -> object:
@@ -327,8 +327,8 @@ def test_import_an_original_log_against_the_original_grammar(
 
 def test_the_search_evaluator_keeps_mujoco_warnings_out_of_the_terminal() -> None:
     import mujoco
-    from rgdsl.cli.cmd_search import SimEvaluator
 
+    from rgdsl.app.evaluator import SimEvaluator
     from rgdsl.lang import load_grammar
     from rgdsl.search import GrammarSpace
     from rgdsl.search.random_search import random_walk
@@ -405,7 +405,7 @@ def grammar_with_a_refused_design(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     marked = next(t.attrs for t in grammar.types if t.name == "marked")
     assert isinstance(marked, JointAttrs)
     refused = _swap(grammar, marked, dataclasses.replace(marked, limits=(0.0, 0.0)))
-    monkeypatch.setattr("rgdsl.cli.cmd_search._grammar", lambda spec: refused)
+    monkeypatch.setattr("rgdsl.app.search_job.load_grammar_arg", lambda spec: refused)
     return path
 
 

@@ -25,7 +25,7 @@ def _stub_reward(self, state, seed: int) -> Outcome:
 def _pristine(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("pristine") / "run.sqlite"
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+        mp.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", _stub_reward)
         result = CliRunner().invoke(main, [*SEARCH, "--store", str(path)])
     assert result.exit_code == 0, result.output
     return path
@@ -47,7 +47,7 @@ def search_args() -> tuple[str, ...]:
 def rgc(monkeypatch: pytest.MonkeyPatch) -> Callable[..., Result]:
     """``rgc(*args)``: run the CLI with the stub evaluator; an exception no rgdsl code raised
     on purpose propagates (RGDSL_TRACEBACK) instead of becoming an "internal error"."""
-    monkeypatch.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+    monkeypatch.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", _stub_reward)
     monkeypatch.setenv("RGDSL_TRACEBACK", "1")
 
     def run(*args: str) -> Result:

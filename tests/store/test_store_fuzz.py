@@ -179,7 +179,7 @@ def _check_every_reader(path: Path, work: Path, search_args: tuple[str, ...]) ->
 
 def _fuzz(pristine: Path, search_args: tuple[str, ...], damage: Callable[[Path], None]) -> None:
     with tempfile.TemporaryDirectory() as folder, pytest.MonkeyPatch.context() as mp:
-        mp.setattr("rgdsl.cli.cmd_search.SimEvaluator.__call__", _stub_reward)
+        mp.setattr("rgdsl.app.evaluator.SimEvaluator.__call__", _stub_reward)
         mp.setenv("RGDSL_TRACEBACK", "1")
         work = Path(folder)
         path = Path(shutil.copy(pristine, work / "run.sqlite"))

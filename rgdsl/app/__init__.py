@@ -1,0 +1,16 @@
+"""rgdsl.app: the composition layer that Python users, benchmarks and ``rgc`` all call.
+
+Each stage of the pipeline (``lang`` → ``derive`` → ``robot`` → ``mjcf`` → ``exec`` →
+``search``/``store``) does one job; the decisions that wire them together for a task live here
+once, so a script and the command line cannot disagree: which file a grammar argument names
+(:mod:`~rgdsl.app.grammars`), which design a command line describes
+(:mod:`~rgdsl.app.designs`), how text settings become typed configs
+(:mod:`~rgdsl.app.assignments`), what a search evaluates and when stored results may be reused
+(:mod:`~rgdsl.app.evaluator`), how a search job is assembled and resumed
+(:mod:`~rgdsl.app.search_job`), which counting method answers (:mod:`~rgdsl.app.counting`) and
+how a store's designs rank (:mod:`~rgdsl.app.ranking`).
+
+Nothing in the stages imports this package; ``cli`` sits on top of it and keeps only options,
+display, messages and exit codes. The modules import the heavy stages (MuJoCo, torch) inside
+the functions that need them, so importing ``rgdsl.app`` stays cheap.
+"""

@@ -1,0 +1,273 @@
+"""A design search as one job: what it searches, how it evaluates, where it stores, how it resumes.
+
+:func:`prepare_search` turns a :class:`SearchRequest` (plain values, as a script or ``rgc
+search`` gives them) into a :class:`SearchJob`: the compiled grammar and its design space, the
+backend with its config, the :class:`~rgdsl.app.evaluator.SimEvaluator` and the
+:class:`~rgdsl.store.SearchMeta` that a results store records as the search's identity.
+:meth:`SearchJob.run` opens (or resumes) the store, starts the executor and runs
+:func:`rgdsl.search.run_search`. Nothing is simulated before the store exists.
+
+Two policies live here because they decide which stored results a run may reuse:
+
+- GHS's ε schedule spans the run: its ``num_iterations`` (the paper's N, the total number of
+  iterations) is the request's ``iterations`` unless the backend options set it, and a store
+  being resumed keeps the length it started with, so a larger ``iterations`` continues the
+  same search instead of being refused as another one (:func:`schedule_length`).
+- MuJoCo threads per evaluation: ``jobs`` evaluations at once may never need more cores than
+  this machine has; on Ray each task asks the scheduler for its threads' CPUs
+  (:func:`threads_per_evaluation`). Threads do not change results, so they are no part of the
+  identity.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from rgdsl.app.evaluator import SimEvaluator
+from rgdsl.app.grammars import load_grammar_arg
+from rgdsl.diag import ConfigError
+
+if TYPE_CHECKING:
+    from rgdsl.derive.grammar import Grammar
+    from rgdsl.search import GrammarSpace, Progress, SearchBackend, SearchSummary
+    from rgdsl.store import SearchMeta
+
+__all__ = [
+    "SearchJob",
+    "SearchRequest",
+    "SearchRun",
+    "cores",
+    "default_store_path",
+    "prepare_search",
+    "schedule_length",
+    "search_executor",
+    "threads_per_evaluation",
+]
+
+
+@dataclass(frozen=True)
+class SearchRequest:
+    """Everything that defines a search run, as plain values.
+
+    ``options`` are typed backend settings (see :func:`rgdsl.app.assignments.typed_assignments`
+    for text); ``overrides`` are MPPI fields as text or values, recorded as given.
+    ``store_path`` ``None`` names a new store after the backend and the time.
+    """
+
+    grammar: str
+    iterations: int
+    terrain: str = "flat"
+    backend: str = "ghs"
+    seed: int = 0
+    jobs: int = 1
+    profile: str = "paper"
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    actuator: str = "bullet"
+    options: Mapping[str, Any] = field(default_factory=dict)
+    depth: int = 40
+    store_path: Path | None = None
+    checkpoint_every: int | None = None
+    executor: str = "process"
+    threads: int | None = None
+    retries: int = 2
+    eval_timeout: float | None = None
+    asynchronous: bool = False
+
+
+@dataclass(frozen=True)
+class SearchRun:
+    """What one :meth:`SearchJob.run` did: the driver's summary and whether it resumed."""
+
+    summary: SearchSummary
+    resumed: bool
+    store_path: Path
+
+
+@dataclass(frozen=True)
+class SearchJob:
+    """A prepared search: built, checked, not started (see :func:`prepare_search`)."""
+
+    request: SearchRequest
+    grammar: Grammar
+    space: GrammarSpace
+    backend: SearchBackend
+    evaluator: SimEvaluator
+    meta: SearchMeta
+    store_path: Path
+    checkpoint_every: int
+
+    @property
+    def backend_name(self) -> str:
+        return self.request.backend
+
+    def run(
+        self,
+        progress: Callable[[Progress], None] | None = None,
+        *,
+        on_open: Callable[[bool], None] | None = None,
+    ) -> SearchRun:
+        """Open (or resume) the store and search until ``request.iterations`` are done.
+
+        ``on_open(resumed)`` is called once the store is open, before the first evaluation.
+        Every finished evaluation is committed as it arrives; on KeyboardInterrupt the
+        pending ones are cancelled and the interrupt propagates (the same job resumes).
+        """
+        from rgdsl.search import FaultPolicy, run_search
+        from rgdsl.store import Store
+
+        r = self.request
+        pool = search_executor(r.executor, r.jobs, self.evaluator.nthread or 1, r.eval_timeout)
+        try:
+            store, resumed = Store.open_or_create(self.store_path, self.meta)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        try:
+            with store:
+                if on_open is not None:
+                    on_open(resumed)
+                summary = run_search(
+                    self.backend,
+                    self.space,
+                    self.evaluator,
+                    store,
+                    iterations=r.iterations,
+                    seed=r.seed,
+                    progress=progress,
+                    workers=r.jobs,
+                    checkpoint_every=self.checkpoint_every,
+                    executor=pool,
+                    faults=FaultPolicy(retries=r.retries, eval_timeout=r.eval_timeout),
+                    asynchronous=r.asynchronous,
+                )
+        finally:
+            pool.shutdown(wait=False, cancel_futures=True)
+        return SearchRun(summary, resumed, self.store_path)
+
+
+def prepare_search(request: SearchRequest) -> SearchJob:
+    """The job ``request`` describes; ConfigError (or the stage's own error) for bad input.
+
+    Builds everything a store's identity needs, and checks the thread budget, before any
+    design is simulated.
+    """
+    from rgdsl.search import GrammarSpace, get_backend
+    from rgdsl.store import SearchMeta
+
+    r = request
+    cls = get_backend(r.backend)
+    values = schedule_length(cls.Config, dict(r.options), r.iterations, r.store_path)
+    config = cls.config_from_dict(values)
+    grammar = load_grammar_arg(r.grammar)
+    space = GrammarSpace(grammar, max_depth=r.depth)
+    nthread = threads_per_evaluation(r.executor, r.jobs, r.threads)
+    evaluator = SimEvaluator(
+        r.terrain, r.profile, dict(r.overrides), nthread=nthread, actuator=r.actuator
+    )
+    backend = cls(space, config, seed=r.seed)
+    meta = SearchMeta(
+        grammar_name=grammar.name,
+        grammar_hash=grammar.content_hash,
+        grammar_text=grammar.source_text or "",
+        terrain=r.terrain,
+        evaluator_config=evaluator.identity(),
+        search_config={
+            **backend.config_dict(),
+            "max_depth": r.depth,
+            **({"schedule": "async"} if r.asynchronous else {}),
+        },
+        backend=r.backend,
+        seed=r.seed,
+        batch=r.jobs,
+        rgdsl_version=_version(),
+    )
+    return SearchJob(
+        request=r,
+        grammar=grammar,
+        space=space,
+        backend=backend,
+        evaluator=evaluator,
+        meta=meta,
+        store_path=r.store_path or default_store_path(r.backend),
+        checkpoint_every=r.checkpoint_every or cls.default_checkpoint_every,
+    )
+
+
+def default_store_path(backend: str) -> Path:
+    """``search-BACKEND-YYYYmmdd-HHMMSS.sqlite`` in the working directory (UTC)."""
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    return Path(f"search-{backend}-{stamp}.sqlite")
+
+
+def schedule_length(
+    config_type: type, values: dict[str, Any], iterations: int, store_path: Path | None
+) -> dict[str, Any]:
+    """``values`` with a backend's ``num_iterations`` (GHS's ε schedule, the paper's N: the
+    run's total iterations) set to ``iterations`` unless ``values`` sets it. A store being
+    resumed keeps the length it was started with, so a larger ``iterations`` continues the
+    same search; a backend without the field is left alone."""
+    if "num_iterations" in values or "num_iterations" not in {f.name for f in fields(config_type)}:
+        return values
+    if store_path is not None and Path(store_path).exists():
+        from rgdsl.diag import StoreError
+        from rgdsl.store import Store
+
+        try:
+            with Store.open(store_path) as old:
+                started = old.meta.search_config.get("num_iterations")
+        except StoreError:
+            started = None  # Store.open_or_create reports what is wrong with the file
+        if isinstance(started, int):
+            return {**values, "num_iterations": started}
+    return {**values, "num_iterations": iterations}
+
+
+def cores() -> int:
+    """Cores this process may run on (its affinity: a container's or a batch job's share)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def threads_per_evaluation(executor: str, jobs: int, threads: int | None) -> int:
+    """MuJoCo threads per evaluation, such that ``jobs`` evaluations at once never need more
+    cores than the node has: locally all ``jobs`` share this machine (default ``cores //
+    jobs``); on Ray each task asks the scheduler for its threads' CPUs (default 1)."""
+    if executor != "process":
+        return threads or 1
+    have = cores()
+    if threads is None:
+        threads = max(1, have // jobs)
+    if jobs * threads > have:
+        raise ConfigError(
+            f"-j {jobs} evaluations of {threads} MuJoCo thread(s) each need {jobs * threads} "
+            f"cores; this machine has {have}. Use -j {max(1, have // threads)} (or fewer "
+            f"--threads), or --executor ray to spread the evaluations over a cluster."
+        )
+    return threads
+
+
+def search_executor(kind: str, jobs: int, threads: int, eval_timeout: float | None) -> Any:
+    """The executor plug-in ``kind`` for ``jobs`` evaluations of ``threads`` cores at once.
+    With a time limit, even one job runs in a worker process: only another process can stop
+    an evaluation that hangs."""
+    from rgdsl.search.executors import ProcessPool, make_executor
+
+    if kind == "process" and jobs == 1 and eval_timeout is not None:
+        return ProcessPool(1)
+    return make_executor(kind, jobs, cpus_per_task=threads)
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("rgdsl")
+    except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
+        return ""
