@@ -56,6 +56,8 @@ FORBIDDEN: dict[str, set[str]] = {
     "lsp": {"robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
     # the composition layer: every stage below it, nothing above it
     "app": {"cli", "lsp"},
+    # the report: a top layer beside the composition layer, reading stores and drawing them
+    "report": {"cli", "lsp", "app"},
 }
 
 
@@ -92,6 +94,16 @@ def test_no_stage_imports_the_application_layer() -> None:
         str(f.relative_to(ROOT.parent))
         for f in ROOT.rglob("*.py")
         if "app" not in f.relative_to(ROOT).parts and "app" in _imports(f)
+    }
+    assert not offenders, sorted(offenders)
+
+
+def test_nothing_but_the_cli_imports_the_report() -> None:
+    """``rgdsl.report`` draws what the stages made; a stage that imported it would loop."""
+    offenders = {
+        str(f.relative_to(ROOT.parent))
+        for f in ROOT.rglob("*.py")
+        if "report" not in f.relative_to(ROOT).parts and "report" in _imports(f)
     }
     assert not offenders, sorted(offenders)
 
