@@ -27,7 +27,7 @@ from rgdsl.report.gaits import (
     render_design,
     replay_settings,
 )
-from rgdsl.report.html import Figure, Section, definition_table, esc, page, table
+from rgdsl.report.html import Figure, Section, definition_table, esc, html_table, page
 
 __all__ = ["ReportOptions", "build_report"]
 
@@ -51,6 +51,10 @@ class ReportOptions:
                 f"a report needs top >= 0, gaits >= 0 and frames >= 1, got top={self.top}, "
                 f"gaits={self.gaits}, frames={self.pictures.frames}"
             )
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _number(value: float | None, digits: int = 4) -> str:
@@ -114,10 +118,10 @@ def _terrains(run: RunContents) -> Section:
         for row in terrain_rows(run)
     ]
     header = ("terrain", "evaluations", "valid", "best", "mean", "median")
-    body = table(header, rows, numeric=(1, 2, 3, 4, 5))
+    body = html_table(header, rows, numeric=(1, 2, 3, 4, 5))
     reasons = run.invalid_reasons()
     if reasons:
-        body += "<h3>Why designs were invalid</h3>" + table(
+        body += "<h3>Why designs were invalid</h3>" + html_table(
             ("reason", "evaluations"), [(r, f"{n:,}") for r, n in reasons], numeric=(1,)
         )
     return Section("terrains", "Per-terrain results", body)
@@ -129,15 +133,13 @@ def _design_graph(grammar: Any, record: Any) -> Any:
     return replay(grammar, replay_indices(grammar, record.rule_indices))
 
 
-def _terrain_result(record: Any, terrain: str) -> tuple[int, float | None]:
-    """The seed and reward ``record``'s design got on ``terrain`` (its own, for one terrain)."""
-    for part in getattr(record, "terrains", None) or ():
-        name = part.get("terrain") if isinstance(part, dict) else getattr(part, "terrain", None)
-        if name == terrain:
-            get = part.get if isinstance(part, dict) else lambda k, p=part: getattr(p, k, None)
-            seed = get("seed")
-            return (int(seed) if isinstance(seed, int) else record.eval_seed), get("reward")
-    return record.eval_seed, record.reward
+def _terrain_result(run: RunContents, record: Any, terrain: str) -> tuple[int, float | None]:
+    """The seed and reward of the design's best result on ``terrain`` (the record's own when
+    the store has no per-terrain rows)."""
+    best = run.best_on(record.design_hash, terrain)
+    if best is None:
+        return record.eval_seed, record.reward
+    return best.eval_seed, best.reward
 
 
 def _gait_caption(gait: Any, frames: int) -> str:
@@ -155,6 +157,7 @@ def _gait_caption(gait: Any, frames: int) -> str:
 
 
 def _design_article(
+    run: RunContents,
     rank: int,
     record: Any,
     graph: Any,
@@ -166,7 +169,7 @@ def _design_article(
     problems: list[str] = []
     size = options.pictures
     if graph is not None:
-        still = settings[0] if settings else ReplaySetting(terrain="flat", profile="")
+        still = settings[0] if settings else ReplaySetting(terrain=run.terrains[0], profile="")
         say(f"rendering design {rank}")
         try:
             png = render_design(graph, still, size.still)
@@ -175,7 +178,7 @@ def _design_article(
             problems.append(f"no still: {err}")
         if rank <= options.gaits:
             for setting in settings:
-                seed, stored = _terrain_result(record, setting.terrain)
+                seed, stored = _terrain_result(run, record, setting.terrain)
                 say(
                     f"re-evaluating design {rank} on {setting.terrain} ({setting.profile} "
                     f"profile, seed {seed}) for its time-lapse"
@@ -185,15 +188,19 @@ def _design_article(
                     figures.append(Figure(gait.timelapse, _gait_caption(gait, size.frames)).html())
                 else:
                     problems.append(f"no time-lapse on {setting.terrain}: {gait.note}")
+    score = f"reward {_number(record.reward)}"
+    if len(run.terrains) > 1:
+        per = ", ".join(f"{t} {_number(_terrain_result(run, record, t)[1])}" for t in run.terrains)
+        score = f"score {_number(record.reward)} ({per})"
     header = (
-        f"#{rank} · reward {_number(record.reward)} · iteration {record.iteration} · "
-        f"{len(record.rule_names)} rules · design {record.design_hash[:12]}"
+        f"#{rank} · {score} · iteration {record.iteration} · "
+        f"{_count(len(record.rule_names), 'rule')} · design {record.design_hash[:12]}"
     )
     rules = "".join(f"<li>{esc(name)}</li>" for name in record.rule_names)
     notes = "".join(f'<p class="note">{esc(p)}</p>' for p in problems)
     return (
         f'<article class="design"><h3>{esc(header)}</h3>{"".join(figures)}{notes}'
-        f"<details open><summary>Derivation ({len(record.rule_names)} rules, in order)"
+        f"<details open><summary>Derivation ({_count(len(record.rule_names), 'rule')}, in order)"
         f'</summary><ol class="rules">{rules}</ol></details></article>'
     )
 
@@ -202,7 +209,7 @@ def _designs(run: RunContents, options: ReportOptions, say: Progress) -> Section
     ranked = top_designs(run, options.top)
     if not ranked:
         return Section("designs", "Top designs", "<p>No valid design in this store.</p>")
-    settings = replay_settings(run.meta)
+    settings = replay_settings(run.evaluators)
     intro: list[str] = []
     grammar = None
     if options.render:
@@ -227,7 +234,7 @@ def _designs(run: RunContents, options: ReportOptions, say: Progress) -> Section
                 graph = _design_graph(grammar, record)
             except RgError as err:
                 intro.append(f"Design #{rank} does not replay in the store's grammar: {err}")
-        articles.append(_design_article(rank, record, graph, settings, options, say))
+        articles.append(_design_article(run, rank, record, graph, settings, options, say))
     lead = (
         f"<p>The {len(ranked)} best designs by their best valid reward (as <code>rgc best"
         f"</code> ranks them). The store keeps rewards, not controls, so each time-lapse comes "
@@ -278,5 +285,68 @@ def build_report(
     return page(f"rgdsl report: {Path(path).name}", subtitle, sections)
 
 
+#: Rows of a front's table shown in the page (a 20,000-design run can have long fronts).
+FRONT_ROWS = 25
+
+
+def _front_table(run: RunContents, group: tuple[str, ...], front: Any) -> str:
+    table = run.terrain_table
+    cols = table.columns(group)
+    order = sorted(front, key=lambda i: -float(table.rewards[i, cols[0]]))
+    rows = []
+    for i in order[:FRONT_ROWS]:
+        design = table.designs[i]
+        rewards = [f"{table.rewards[i, c]:.4f}" for c in cols]
+        rows.append((design.design_hash[:12], *rewards, ", ".join(design.rule_names)))
+    body = html_table(
+        ("design", *group, "derivation (rule names)"), rows, numeric=tuple(range(1, 1 + len(group)))
+    )
+    if len(order) > FRONT_ROWS:
+        body += f"<p>… and {len(order) - FRONT_ROWS} more designs on this front.</p>"
+    return body
+
+
 def _pareto(run: RunContents, options: ReportOptions) -> Section | None:
-    return None
+    """Fronts of every pair of terrains and of all of them (a store with several terrains)."""
+    table = run.terrain_table
+    if table is None or len(table.terrains) < 2:
+        return None
+    import io
+
+    from rgdsl.pareto.plot import plot_fronts
+
+    parts = []
+    grammar = None
+    if options.render:
+        from rgdsl.store.grammar import grammar_of
+
+        try:
+            grammar = grammar_of(run.meta, where=str(run.path))
+        except RgError as err:
+            parts.append(f'<p class="note">No thumbnails: {esc(err)}</p>')
+    buffer = io.BytesIO()
+    try:
+        plot_fronts(
+            table, buffer, grammar=grammar, thumbnails=grammar is not None, image_format="png"
+        )
+        caption = (
+            "Each pair of terrains: every design valid on both (grey), the Pareto-optimal ones "
+            "highlighted and numbered" + (", drawn below each panel." if grammar else ".")
+        )
+        parts.append(Figure(buffer.getvalue(), caption).html())
+    except RgError as err:
+        parts.append(f'<p class="note">No Pareto plot: {esc(err)}</p>')
+    for group, front in table.fronts().items():
+        valid = int(table.valid_on(group).sum())
+        title = " and ".join(group)
+        parts.append(
+            f"<h3>Front on {esc(title)}: {len(front)} of {valid} designs valid on "
+            f"{'both' if len(group) == 2 else 'all'}</h3>" + _front_table(run, group, front)
+        )
+    lead = (
+        f"<p>A design is Pareto-optimal when no other design is at least as good on every "
+        f"terrain and better on one. {len(table.designs):,} designs on "
+        f"{', '.join(table.terrains)}; each design's reward on a terrain is its best valid "
+        f"result there.</p>"
+    )
+    return Section("pareto", "Pareto fronts", lead + "".join(parts))

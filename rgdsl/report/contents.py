@@ -12,21 +12,46 @@ import statistics
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from rgdsl.diag import StoreError
-from rgdsl.store import EvaluationRecord, SearchMeta, Store, TrainingRecord
+from rgdsl.store import EvaluationRecord, SearchMeta, Store, TerrainResult, TrainingRecord
 
 __all__ = ["RunContents", "TerrainRow", "read_run", "terrain_rows", "top_designs"]
 
 
 @dataclass(frozen=True)
 class RunContents:
-    """Everything a report shows that is stored (not simulated or rendered)."""
+    """Everything a report shows that is stored (not simulated or rendered).
+
+    ``evaluators`` are the store's ``(terrain label, key, identity)`` triples, the search's own
+    terrains first, then any that ``rgc eval-store`` added; ``terrain_results`` hold one row
+    per design, evaluator and seed.
+    """
 
     path: Path
     meta: SearchMeta
     evaluations: tuple[EvaluationRecord, ...]
     training: tuple[TrainingRecord, ...]
+    evaluators: tuple[tuple[str, str, dict[str, Any]], ...] = ()
+    terrain_results: tuple[TerrainResult, ...] = ()
+    #: designs × terrains (:class:`rgdsl.pareto.table.TerrainTable`) when there are several
+    terrain_table: Any = None
+
+    @property
+    def terrains(self) -> tuple[str, ...]:
+        """The terrain labels the store has results for (the search's terrain if none)."""
+        return tuple(label for label, _, _ in self.evaluators) or (self.meta.terrain,)
+
+    def best_on(self, design_hash: str, terrain: str) -> TerrainResult | None:
+        """The design's best valid result on ``terrain`` (else its first result there)."""
+        keys = {key for label, key, _ in self.evaluators if label == terrain}
+        found = [r for r in self.terrain_results if r.design_hash == design_hash]
+        found = [r for r in found if r.evaluator in keys]
+        valid = [r for r in found if r.reward is not None]
+        if valid:
+            return max(valid, key=lambda r: r.reward or 0.0)
+        return found[0] if found else None
 
     @property
     def valid(self) -> tuple[EvaluationRecord, ...]:
@@ -63,12 +88,27 @@ def read_run(path: str | Path) -> RunContents:
         meta = store.meta
         evaluations = tuple(store.iter_evaluations())
         training = tuple(store.iter_training())
+        evaluators = tuple(store.evaluators())
+        terrain_results = tuple(store.iter_terrain_results())
+        table = None
+        if len(evaluators) > 1:
+            from rgdsl.pareto.table import terrain_table
+
+            table = terrain_table(store)
     if not evaluations:
         raise StoreError(
             f"{path}: the results store has no evaluations yet, so there is nothing to report. "
             f"Run the search first (`rgc search ... --store {path}`), or pass another store."
         )
-    return RunContents(path=path, meta=meta, evaluations=evaluations, training=training)
+    return RunContents(
+        path=path,
+        meta=meta,
+        evaluations=evaluations,
+        training=training,
+        evaluators=evaluators,
+        terrain_results=terrain_results,
+        terrain_table=table,
+    )
 
 
 def top_designs(run: RunContents, count: int) -> list[EvaluationRecord]:
@@ -111,33 +151,20 @@ def _row(terrain: str, rewards: list[float | None]) -> TerrainRow:
 
 
 def terrain_rows(run: RunContents) -> list[TerrainRow]:
-    """One row per terrain the run evaluated on, then the combined score when there are several.
+    """One row per terrain the store has results for, then the search's combined score when
+    it searched several terrains at once.
 
-    A multi-terrain store (one row per design and terrain) gives each terrain its own row; a
-    single-terrain store is one row, its search terrain.
+    Each terrain counts its stored results, each once (an evaluation answered from an earlier
+    stored result adds none); a terrain added later by ``rgc eval-store`` has a row of its own.
+    A store without per-terrain rows is one row, its search terrain.
     """
-    per_terrain: dict[str, list[float | None]] = {}
-    for r in run.evaluations:
-        for terrain, reward in _terrain_rewards(r):
-            per_terrain.setdefault(terrain, []).append(reward)
-    if not per_terrain:
+    rows = []
+    for label, key, _ in run.evaluators:
+        rewards = [r.reward for r in run.terrain_results if r.evaluator == key]
+        rows.append(_row(label, rewards))
+    if not rows:
         return [_row(run.meta.terrain, [r.reward for r in run.evaluations])]
-    rows = [_row(name, rewards) for name, rewards in per_terrain.items()]
-    if len(rows) > 1:
-        combine = run.meta.evaluator_config.get("combine", "combined")
-        rows.append(_row(f"combined ({combine})", [r.reward for r in run.evaluations]))
+    if run.meta.combine is not None:
+        combined = f"combined ({run.meta.combine})"
+        rows.append(_row(combined, [r.reward for r in run.evaluations]))
     return rows
-
-
-def _terrain_rewards(record: EvaluationRecord) -> list[tuple[str, float | None]]:
-    """``(terrain, reward)`` of each per-terrain result kept with ``record`` (none: [])."""
-    parts = getattr(record, "terrains", None) or ()
-    out = []
-    for part in parts:
-        terrain = getattr(part, "terrain", None)
-        if terrain is None and isinstance(part, dict):
-            terrain = part.get("terrain")
-        reward = part.get("reward") if isinstance(part, dict) else getattr(part, "reward", None)
-        if terrain is not None:
-            out.append((str(terrain), reward))
-    return out

@@ -10,6 +10,7 @@ difference (an edited terrain file, another rgdsl) is stated, never hidden.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -18,7 +19,7 @@ from rgdsl.diag import RgError
 if TYPE_CHECKING:
     import numpy as np
 
-    from rgdsl.store import EvaluationRecord, SearchMeta
+    from rgdsl.store import EvaluationRecord
 
 __all__ = ["Gait", "PictureSize", "ReplaySetting", "png_bytes", "record_gait", "render_design"]
 
@@ -42,21 +43,14 @@ class ReplaySetting:
     actuator: dict[str, Any] = field(default_factory=dict)
 
 
-def replay_settings(meta: SearchMeta) -> list[ReplaySetting]:
-    """Each terrain's evaluator settings, from the store's evaluator identity.
+def replay_settings(evaluators: Iterable[tuple[str, str, dict[str, Any]]]) -> list[ReplaySetting]:
+    """The settings of each ``(terrain label, key, identity)`` a store evaluated with.
 
-    A multi-terrain store lists one identity per terrain (``evaluator_config["terrains"]``);
-    a single-terrain store's identity is for ``meta.terrain``. A store imported from the
-    original's CSV logs records no evaluator, so it has none: nothing can be replayed.
+    An identity without a profile (a store imported from the original's CSV logs records no
+    evaluator) has none: its designs cannot be replayed.
     """
-    config = meta.evaluator_config
-    listed = config.get("terrains")
-    if isinstance(listed, list):
-        pairs = [(str(t.get("terrain", "")), t.get("identity") or {}) for t in listed]
-    else:
-        pairs = [(meta.terrain, config)]
     out = []
-    for terrain, identity in pairs:
+    for terrain, _key, identity in evaluators:
         if terrain and isinstance(identity, dict) and isinstance(identity.get("profile"), str):
             out.append(
                 ReplaySetting(

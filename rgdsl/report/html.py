@@ -14,7 +14,7 @@ import html
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-__all__ = ["Figure", "Section", "data_uri", "definition_table", "page", "table"]
+__all__ = ["Figure", "Section", "data_uri", "definition_table", "esc", "html_table", "page"]
 
 STYLE = """
 :root { color-scheme: light; }
@@ -78,7 +78,7 @@ class Section:
         return f'<section id="{esc(self.anchor)}"><h2>{esc(self.title)}</h2>{self.body}</section>'
 
 
-def table(
+def html_table(
     header: Sequence[str], rows: Iterable[Sequence[object]], *, numeric: Sequence[int] = ()
 ) -> str:
     """An HTML table; the columns in ``numeric`` are right-aligned."""

@@ -62,3 +62,28 @@ def handmade(
         for t in training:
             store.add_training(t)
     return path
+
+
+def identity(profile: str = "tiny") -> dict:
+    return {"evaluator": "rgdsl.exec.evaluate", "profile": profile, "overrides": {}}
+
+
+def multi_terrain(path: Path, rows: list[tuple[str, dict[str, float | None]]]) -> Path:
+    """A flat+ridged store scored by the mean: ``rows`` are (design, {terrain: reward})."""
+    from rgdsl.store import TerrainResult, evaluator_key
+
+    terrains = [
+        {"terrain": t, "identity": {**identity(), "terrain": t}} for t in ("flat", "ridged")
+    ]
+    keys = {t["terrain"]: evaluator_key(t["identity"]) for t in terrains}
+    config = {"combine": "mean", "terrains": terrains}
+    with Store.create(path, meta(terrain="flat,ridged", evaluator_config=config)) as store:
+        for index, (design, rewards) in enumerate(rows):
+            parts = tuple(
+                TerrainResult(design, t, keys[t], index, r, "" if r is not None else "diverged")
+                for t, r in rewards.items()
+            )
+            good = [r for r in rewards.values() if r is not None]
+            mean = sum(good) / len(good) if len(good) == len(rewards) else None
+            store.add_evaluation(record(index, mean, design=design), parts)
+    return path

@@ -153,3 +153,47 @@ def test_the_command_writes_the_page(random_store: Path, tmp_path: Path) -> None
     assert result.exit_code == 0, result.output
     assert out.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
     assert f"wrote {out}" in result.output
+
+
+# -- several terrains ---------------------------------------------------------------------------
+
+TWO_TERRAINS = [
+    ("a", {"flat": 5.0, "ridged": 4.0}),
+    ("b", {"flat": 4.0, "ridged": 5.0}),
+    ("c", {"flat": 3.0, "ridged": 3.0}),  # dominated by both
+    ("d", {"flat": 6.0, "ridged": None}),  # invalid on ridged: on no front of the pair
+]
+
+
+def test_each_terrain_has_its_row_and_the_combined_score_its_own(tmp_path: Path) -> None:
+    from report_stores import multi_terrain
+
+    run = read_run(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS))
+    rows = {row.terrain: row for row in terrain_rows(run)}
+    assert list(rows) == ["flat", "ridged", "combined (mean)"]
+    assert (rows["flat"].valid, rows["flat"].best) == (4, 6.0)
+    assert (rows["ridged"].evaluations, rows["ridged"].valid, rows["ridged"].best) == (4, 3, 5.0)
+    assert (rows["combined (mean)"].valid, rows["combined (mean)"].best) == (3, 4.5)
+
+
+def test_a_design_shows_its_reward_on_every_terrain(tmp_path: Path) -> None:
+    from report_stores import multi_terrain
+
+    page = build_report(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS), NO_PICTURES)
+    assert "score 4.5000 (flat 5.0000, ridged 4.0000)" in page
+
+
+def test_the_pareto_section_lists_each_front_with_rewards_and_rule_names(tmp_path) -> None:
+    from report_stores import multi_terrain
+
+    page = build_report(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS), NO_PICTURES)
+    section = page[page.index('<section id="pareto">') :]
+    section = section[: section.index("</section>")]
+    assert "<h3>Front on flat and ridged: 2 of 3 designs valid on both</h3>" in section
+    assert '<td>a</td><td class="num">5.0000</td><td class="num">4.0000</td>' in section
+    assert "<td>b</td>" in section and "<td>c</td>" not in section and "<td>d</td>" not in section
+    assert '<figure><img src="data:image/png;base64,' in section  # the plot, without thumbnails
+
+
+def test_a_single_terrain_store_has_no_pareto_section(random_store: Path) -> None:
+    assert 'id="pareto"' not in build_report(random_store, NO_PICTURES)
