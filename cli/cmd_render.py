@@ -36,6 +36,9 @@ def _replayed(path: Path) -> EvalResult:
     return result
 
 
+#: The longest episode a time-lapse replays (10 minutes at 240 Hz: 144,000 steps, seconds of CPU).
+MAX_TIMELAPSE_SECONDS = 600
+
 #: The most memory the frames of one video may take (they are all held before writing).
 MAX_VIDEO_BYTES = 2 * 1024**3
 
@@ -189,6 +192,12 @@ def render(
         seconds = len(controls) * interval * model.opt.timestep if controls is not None else 4.0
     if video is not None:
         _check_video_size(seconds, fps, width, height)
+    if timelapse is not None and seconds > MAX_TIMELAPSE_SECONDS:
+        raise ConfigError(
+            f"--seconds {seconds:g}: a time-lapse replays the whole episode before drawing it, "
+            f"and more than {MAX_TIMELAPSE_SECONDS} s of simulation would take minutes; "
+            f"shorten it (the controls of `rgc eval` last a few seconds)."
+        )
     with atomic_output(output, "-o") as temp:
         write_image(temp, render_still(model, config))
     click.echo(f"wrote {output}", err=True)

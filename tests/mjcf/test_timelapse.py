@@ -277,3 +277,17 @@ def test_render_refuses_controls_of_another_design_before_writing_anything(
     assert done.returncode == 1 and "has 2 control(s) per step" in done.stderr
     assert "Traceback" not in done.stderr
     assert not (tmp_path / "s.png").exists() and not (tmp_path / "t.png").exists()
+
+
+def test_render_refuses_a_timelapse_too_long_to_replay_before_writing_anything(
+    frozen_lake_design: Path, tmp_path: Path
+) -> None:
+    from click.testing import CliRunner
+    from rgdsl.cli.main import main
+
+    out = tmp_path / "s.png"
+    args = ["render", str(frozen_lake_design), "--timelapse", str(tmp_path / "t.png")]
+    args += ["--seconds", "5000", "-o", str(out)]
+    result = CliRunner().invoke(main, args, catch_exceptions=False)
+    assert result.exit_code == 1 and "more than 600 s of simulation" in result.output
+    assert not out.exists()
