@@ -1,6 +1,8 @@
-"""``rgc check``: compile ``.rg`` grammars and report every problem, for people or for CI.
+"""``rgc check``: compile grammars and report every problem, for people or for CI.
 
-Each FILE is a path or the name of a shipped grammar (``rgc check standard``). All files are
+Each FILE is a path or the name of a shipped grammar (``rgc check standard``); a ``.rg`` file
+is compiled, an original ``.dot`` file imported (:func:`rgdsl.app.grammars.check_grammar_file`),
+and both get the grammar analyses (RG320-RG330). All files are
 checked and all their diagnostics reported (``--format human|json|sarif|github``).
 
 Exit codes: 0 clean (warnings allowed), 1 when any file has errors — or warnings, with
@@ -29,14 +31,14 @@ from rgdsl.diag import ConfigError
 )
 def check(files: tuple[str, ...], strict: bool, fmt: str) -> None:
     """Check FILES (paths or shipped grammar names) and report all diagnostics."""
-    from rgdsl.lang.compile import compile_source, read_source
+    from rgdsl.app.grammars import check_grammar_file
     from rgdsl.lang.render import (
-        FileReport,
         render_github,
         render_human,
         render_json,
         render_sarif,
     )
+    from rgdsl.lang.codes import summary
     from rgdsl.resources import resolve
 
     paths = []
@@ -45,18 +47,12 @@ def check(files: tuple[str, ...], strict: bool, fmt: str) -> None:
             paths.append(str(resolve("grammars", spec)))
         except ConfigError as err:
             raise click.BadParameter(str(err), param_hint="FILES") from None
-    reports = []
-    for path in paths:
-        text, diags = read_source(path)
-        grammar = None
-        if text is not None:
-            grammar, diags = compile_source(text, path=path)
-        reports.append(FileReport(path, diags, grammar, text))
+    reports = [check_grammar_file(path) for path in paths]
 
     if fmt == "json":
         click.echo(render_json(reports), nl=False)
     elif fmt == "sarif":
-        click.echo(render_sarif(reports), nl=False)
+        click.echo(render_sarif(reports, summary=summary), nl=False)
     elif fmt == "github":
         click.echo(render_github(reports), nl=False)
     else:

@@ -85,8 +85,7 @@ def count(
     max_memory: int,
 ) -> None:
     """Count the distinct complete designs GRAMMAR derives in at most --max-steps steps."""
-    from rgdsl.cli.cmd_derive import load_grammar_arg
-
+    from rgdsl.app.grammars import load_grammar_arg
     from rgdsl.derive.count import count_designs
     from rgdsl.derive.count_dp import NotDecomposableError, count_designs_dp
 

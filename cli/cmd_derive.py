@@ -4,7 +4,7 @@ Three ways to choose the steps: ``--rules`` (rule names, each optionally ``NAME@
 MATCH-th applicable match, default the first), ``--indices`` (the original's rule-index
 sequences, each at its first applicable match) and ``--random --seed N`` (a uniform random walk
 over the applicable rules). Grammars are named (``standard``) or given as paths (``.rg``, or an
-original ``.dot`` file).
+original ``.dot`` file); both are read by :mod:`rgdsl.app` (grammar and design arguments).
 """
 
 from __future__ import annotations
@@ -16,88 +16,15 @@ from typing import TYPE_CHECKING
 import click
 from rgdsl.cli.options import SEED, STEPS
 
-from rgdsl.derive.derivation import Derivation, Step
-from rgdsl.derive.grammar import Grammar
-from rgdsl.diag import ConfigError, DeriveError
+from rgdsl.app.designs import build_derivation
+from rgdsl.app.grammars import load_grammar_arg
+from rgdsl.derive.derivation import Derivation
+from rgdsl.diag import ConfigError
 
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["derive", "load_grammar_arg", "summary_lines"]
-
-
-def load_grammar_arg(name_or_path: str) -> Grammar:
-    """A grammar from a CLI argument: a shipped name, an ``.rg`` path or an original ``.dot``."""
-    if name_or_path.endswith(".dot"):
-        from rgdsl.lang.dot import load_dot
-
-        return load_dot(name_or_path)
-    import rgdsl.lang
-
-    load = getattr(rgdsl.lang, "load_grammar", None)
-    if load is None:
-        raise ConfigError(
-            "this rgdsl cannot compile .rg grammars yet (rgdsl.lang.load_grammar is missing); "
-            "pass an original .dot grammar instead"
-        )
-    return load(name_or_path)
-
-
-def _split(text: str, what: str) -> list[str]:
-    items = [t.strip() for t in text.split(",") if t.strip()]
-    if not items:
-        raise ConfigError(f"{what}: give at least one item, separated by commas")
-    return items
-
-
-def _rule_steps(text: str) -> list[Step]:
-    steps = []
-    for item in _split(text, "--rules"):
-        name, _, match = item.partition("@")
-        try:
-            steps.append(Step(name, int(match) if match else 0))
-        except ValueError:
-            raise ConfigError(
-                f"--rules: {item!r} is not NAME or NAME@MATCH (MATCH a number, e.g. "
-                f"make_body_with_legs@1)"
-            ) from None
-    return steps
-
-
-def _indices(text: str) -> list[int]:
-    try:
-        return [int(t) for t in _split(text, "--indices")]
-    except ValueError:
-        raise ConfigError(
-            f"--indices: {text!r} is not a comma-separated list of rule indices"
-        ) from None
-
-
-def build_derivation(
-    grammar: Grammar,
-    rules: str | None,
-    indices: str | None,
-    random: bool,
-    seed: int,
-    max_steps: int | None,
-) -> Derivation:
-    """The derivation the options ask for (exactly one of rules / indices / random)."""
-    from rgdsl.derive.derivation import random_derivation, replay_indices
-
-    chosen = [x for x in (rules is not None, indices is not None, random) if x]
-    if len(chosen) != 1:
-        raise ConfigError("choose exactly one of --rules, --indices or --random")
-    if random:
-        import numpy as np
-
-        return random_derivation(grammar, np.random.default_rng(seed), max_steps=max_steps)
-    if indices is not None:
-        d = replay_indices(grammar, _indices(indices))
-    else:
-        d = Derivation.for_grammar(grammar, _rule_steps(rules or ""))
-    if max_steps is not None and len(d) > max_steps:
-        raise DeriveError(f"the derivation has {len(d)} steps, more than --max-steps {max_steps}")
-    return d
+__all__ = ["derive", "summary_lines"]
 
 
 def summary_lines(G: nx.MultiDiGraph, derivation: Derivation) -> list[str]:

@@ -14,100 +14,38 @@ from pathlib import Path
 from typing import Any
 
 import click
-from rgdsl.cli.options import SEED, WORKERS, actuator_option
+from rgdsl.cli.options import (
+    SEED,
+    WORKERS,
+    actuator_option,
+    profile_option,
+    sets_option,
+    terrain_option,
+    threads_option,
+)
 
-from rgdsl.diag import ConfigError, DesignFileError
-
-
-def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
-    out: dict[str, str] = {}
-    for item in values:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise ConfigError(
-                f"--set {item!r} is not of the form FIELD=VALUE (e.g. --set samples=32)."
-            )
-        out[key.strip()] = value.strip()
-    return out
-
-
-def _load_grammar(spec: str) -> Any:
-    if spec.endswith(".dot"):
-        from rgdsl.lang.dot import load_dot
-
-        return load_dot(spec)
-    try:
-        from rgdsl.lang import load_grammar
-    except ImportError:
-        raise ConfigError(
-            f"cannot load grammar {spec!r}: the .rg compiler (rgdsl.lang.load_grammar) is not "
-            f"available in this installation; use a design file or an original .dot grammar."
-        ) from None
-    return load_grammar(spec)
-
-
-def _design_graph(source: str, rules: str | None, indices: str | None) -> tuple[Any, str]:
-    """The design graph named on the command line, and a label for the result."""
-    from rgdsl.derive import Step, derive, is_complete, replay, replay_indices
-
-    if source.endswith(".json"):
-        if rules or indices:
-            raise ConfigError("--rules/--indices apply to a grammar, not to a design file.")
-        from rgdsl.derive.designfile import load_design
-
-        return load_design(source, require_complete=True).graph, source
-    if not (rules or indices):
-        raise ConfigError(
-            f"{source!r} is a grammar: give the derivation with --rules a,b,c or "
-            f"--indices 0,1,2 (or pass a design file from `rgc derive -o FILE`)."
-        )
-    grammar = _load_grammar(source)
-    if indices:
-        try:
-            numbers = [int(x) for x in indices.split(",") if x.strip()]
-        except ValueError:
-            raise ConfigError(f"--indices {indices!r} must be comma-separated integers.") from None
-        graph = replay(grammar, replay_indices(grammar, numbers))
-        label = f"{source} --indices {indices}"
-    else:
-        steps = [Step(name.strip()) for name in (rules or "").split(",") if name.strip()]
-        graph = derive(grammar, steps)
-        label = f"{source} --rules {rules}"
-    if not is_complete(graph):
-        raise DesignFileError(
-            f"{label}: the derivation leaves nonterminals, so there is no robot to evaluate; "
-            f"add rules until the design is complete."
-        )
-    return graph, label
+from rgdsl.diag import ConfigError
 
 
 @click.command("eval")
 @click.argument("design")
 @click.option("--rules", default=None, help="Derivation as rule names: a,b,c.")
 @click.option("--indices", default=None, help="Derivation as the original's rule indices.")
-@click.option("--terrain", default="flat", show_default=True, help="Terrain name or file.")
+@terrain_option
 @click.option("--seed", type=SEED, default=0, show_default=True, help="Controller seed.")
+@threads_option("MuJoCo threads (default: every CPU); the result does not depend on it.")
 @click.option(
     "-j",
-    "--threads",
+    "old_threads",
     type=WORKERS,
     default=None,
-    help="MuJoCo threads (default: every CPU); the result does not depend on it.",
+    hidden=True,
+    help="Old spelling of --threads (-j counts jobs, as in rgc search).",
 )
-@click.option(
-    "--profile",
-    type=click.Choice(["paper", "quick", "tiny"]),
-    default="paper",
-    show_default=True,
-    help="paper: the original's constants; quick: ~10x cheaper screening; tiny: smoke tests.",
+@profile_option(
+    "paper: the original's constants; quick: ~10x cheaper screening; tiny: smoke tests."
 )
-@click.option(
-    "--set",
-    "sets",
-    multiple=True,
-    metavar="FIELD=VALUE",
-    help="Override an MPPI config field, e.g. --set horizon=32 (repeatable).",
-)
+@sets_option
 @actuator_option
 @click.option(
     "-o",
@@ -129,6 +67,7 @@ def eval_cmd(
     terrain: str,
     seed: int,
     threads: int | None,
+    old_threads: int | None,
     profile: str,
     sets: tuple[str, ...],
     actuator: str,
@@ -141,9 +80,20 @@ def eval_cmd(
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from rgdsl.app.assignments import parse_assignments
+    from rgdsl.app.designs import design_arg
     from rgdsl.exec import evaluate
 
-    overrides = _parse_sets(sets)
+    overrides = parse_assignments(sets, "--set")
+    if old_threads is not None:
+        if threads is not None:
+            raise ConfigError("give the MuJoCo threads once, with --threads (-j is its old name).")
+        click.echo(
+            "note: -j in rgc eval is the old name of --threads (MuJoCo threads); -j counts "
+            "jobs (evaluations at once), as in rgc search. Use --threads.",
+            err=True,
+        )
+        threads = old_threads
     if output is not None:  # before the evaluation, so a bad path loses no result
         check_output(output, "-o")
     if video is not None:
@@ -152,7 +102,8 @@ def eval_cmd(
         from rgdsl.mjcf.render import select_gl_backend
 
         select_gl_backend()
-    graph, label = _design_graph(design, rules, indices)
+    named = design_arg(design, rules, indices)
+    graph, label = named.graph, named.label
     console = Console(stderr=True)
     with Progress(
         TextColumn("evaluating"),

@@ -1,5 +1,7 @@
 """``rgc fmt``: rewrite ``.rg`` files in the canonical layout (see :mod:`rgdsl.lang.fmt`).
 
+An original ``.dot`` grammar is not formatted: it is reported (exit 1) with the command that
+prints it as ``.rg`` (``rgc import-dot``), since rewriting it in place would change its format.
 ``--check`` writes nothing and exits 1 if any file would change; ``--diff`` prints a unified
 diff instead of writing. A file is only ever written after the formatter's safety check passed
 (same content hash, same comments, stable output); a file with errors is reported and left
@@ -23,6 +25,7 @@ from rgdsl.diag import ConfigError, RgError
 @click.option("--diff", "show_diff", is_flag=True, help="Print a diff instead of writing.")
 def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
     """Format FILES (paths, or shipped grammar names with --check/--diff)."""
+    from rgdsl.app.grammars import is_dot
     from rgdsl.lang.compile import read_source
     from rgdsl.lang.fmt import format_text
     from rgdsl.resources import resolve
@@ -35,6 +38,14 @@ def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
             raise click.BadParameter(str(err), param_hint="FILES") from None
     failed = changed = 0
     for path in paths:
+        if is_dot(path):
+            click.echo(
+                f"error: {path} is an original DOT grammar; rgc fmt formats .rg files. Print it "
+                f"as .rg with `rgc import-dot {path} -o {path.with_suffix('.rg').name}`.",
+                err=True,
+            )
+            failed += 1
+            continue
         text, diags = read_source(path)
         if text is None:
             click.echo(f"error: {diags[0]}", err=True)

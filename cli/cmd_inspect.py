@@ -70,7 +70,7 @@ def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -
 
     g = None
     if grammar is not None:
-        from rgdsl.cli.cmd_derive import load_grammar_arg
+        from rgdsl.app.grammars import load_grammar_arg
 
         g = load_grammar_arg(grammar)
     loaded = load_design(design, g, force=force)

@@ -113,11 +113,11 @@ def _import(
     from rgdsl.cli.paths import check_output
 
     check_output(output, "-o")
-    from rgdsl.lang import load_grammar
+    from rgdsl.app.grammars import load_grammar_arg
     from rgdsl.store import SearchMeta, Store
     from rgdsl.store.csv_io import import_csv
 
-    g = load_grammar(grammar) if not grammar.endswith(".dot") else _dot(grammar)
+    g = load_grammar_arg(grammar)
     meta = SearchMeta(
         grammar_name=g.name,
         grammar_hash=g.content_hash,
@@ -136,9 +136,3 @@ def _import(
         f"imported {report.imported} evaluations into {output}"
         + (f"; {len(report.problems)} rows skipped" if report.problems else "")
     )
-
-
-def _dot(path: str) -> object:
-    from rgdsl.lang.dot import load_dot
-
-    return load_dot(path)

@@ -67,8 +67,7 @@ def render(dots: list[str], output: Path) -> list[Path]:
 
 
 def _rule_dots(grammar_arg: str, rule: str | None) -> list[str]:
-    from rgdsl.cli.cmd_derive import load_grammar_arg
-
+    from rgdsl.app.grammars import load_grammar_arg
     from rgdsl.derive.show import rule_to_dot
 
     g = load_grammar_arg(grammar_arg)
@@ -89,7 +88,7 @@ def _design_dots(path: str, steps: bool, grammar_arg: str | None, force: bool) -
     design = load_design(path)
     if not steps:
         return [design_to_dot(design.graph, title=Path(path).name)]
-    from rgdsl.cli.grammar_lookup import grammar_of_design
+    from rgdsl.app.grammars import grammar_of_design
 
     g = grammar_of_design(design, grammar_arg)
     load_design(path, g, force=force)  # the derivation must replay to this very design

@@ -1,4 +1,4 @@
-"""``KEY=VALUE`` settings from a command line (``--set``, ``--option``), read by one rule set.
+"""``FIELD=VALUE`` settings from a command line (``--set``, ``--option``), read by one rule set.
 
 Both options name fields of a frozen config dataclass, ``--set`` the MPPI controller's and
 ``--option`` a search backend's. The same rules hold for both: the text splits at the first
@@ -22,21 +22,21 @@ __all__ = ["parse_assignments", "typed_assignments"]
 
 
 def parse_assignments(items: Iterable[str], option: str) -> dict[str, str]:
-    """``KEY=VALUE`` texts as ``{key: value text}``; ConfigError naming ``option`` when one
+    """``FIELD=VALUE`` texts as ``{field: value text}``; ConfigError naming ``option`` when one
     has no ``=`` or an empty key."""
     out: dict[str, str] = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError(
-                f"{option} {item!r} is not of the form KEY=VALUE (e.g. {option} samples=32)."
+                f"{option} {item!r} is not of the form FIELD=VALUE (e.g. {option} samples=32)."
             )
         out[key.strip()] = value.strip()
     return out
 
 
 def typed_assignments(items: Iterable[str], config_type: type, option: str) -> dict[str, Any]:
-    """``KEY=VALUE`` texts as typed values for the fields of ``config_type``.
+    """``FIELD=VALUE`` texts as typed values for the fields of ``config_type``.
 
     ConfigError when a key is no field (listing the fields) or a value is not of the field's
     type. The ranges are the config's own, checked when it is built.
