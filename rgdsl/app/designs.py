@@ -121,4 +121,3 @@ def design_arg(source: str, rules: str | None = None, indices: str | None = None
             f"add rules until the design is complete."
         )
     return DesignArg(graph, label)
-
