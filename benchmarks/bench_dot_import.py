@@ -16,7 +16,7 @@ from functools import partial
 from pathlib import Path
 
 from rgdsl.lang.dot import dot_to_grammar
-from rgdsl.lang.unparse import grammar_to_rg
+from rgdsl.lang.printer import grammar_to_rg
 
 ORIGINALS = Path(__file__).resolve().parents[1].parent / "shared" / "original-grammars"
 

@@ -104,8 +104,8 @@ def parser_tables(repeat: int = 5) -> None:
 
 def human_render() -> None:
     """``rgc check``'s human output for N errors: linear in N (ms per 1,000 stays flat)."""
+    from rgdsl.diag.render import FileReport, render_human
     from rgdsl.lang.compile import compile_source
-    from rgdsl.lang.render import FileReport, render_human
 
     head = "rg 1\ngrammar g\nstart s\nnode s\nterminal node link\nrule r: s => link\n"
     print(f"\n{'human output, N errors':32} {'ms':>9} {'ms/1000':>10}")

@@ -32,7 +32,7 @@ from rgdsl.diag import ConfigError
 def check(files: tuple[str, ...], strict: bool, fmt: str) -> None:
     """Check FILES (paths or shipped grammar names) and report all diagnostics."""
     from rgdsl.app.grammars import check_grammar_file
-    from rgdsl.lang.render import (
+    from rgdsl.diag.render import (
         render_github,
         render_human,
         render_json,

@@ -17,7 +17,7 @@ import click
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import GrammarError
 from rgdsl.lang import compile_source, dot
-from rgdsl.lang.unparse import grammar_to_rg
+from rgdsl.lang.printer import grammar_to_rg
 
 
 @click.command("import-dot")

@@ -18,7 +18,7 @@ from rgdsl.diag import ConfigError, RgError
 if TYPE_CHECKING:
     from rgdsl.derive.designfile import Design
     from rgdsl.derive.grammar import Grammar
-    from rgdsl.lang.render import FileReport
+    from rgdsl.diag.render import FileReport
 
 __all__ = ["check_grammar_file", "grammar_of_design", "is_dot", "load_grammar_arg"]
 
@@ -47,7 +47,7 @@ def load_grammar_arg(spec: str | Path) -> Grammar:
 def check_grammar_file(path: str | Path) -> FileReport:
     """Every diagnostic of the grammar file ``path`` (``.rg`` or ``.dot``) and, when it
     compiles, its grammar; an unreadable or undecodable file is a diagnostic too."""
-    from rgdsl.lang.render import FileReport
+    from rgdsl.diag.render import FileReport
 
     path = str(path)
     if is_dot(path):

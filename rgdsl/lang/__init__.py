@@ -3,7 +3,8 @@
 Layers, imported in one direction: ``ast`` (syntax tree) ← ``parse`` (text → tree, with
 ``syntax_errors``) ← ``values``/``lower`` (tree → :class:`~rgdsl.derive.grammar.Grammar`) ←
 ``compile`` (the pipeline, ending in the analyses of :mod:`rgdsl.derive.analysis`) ←
-``fmt`` (formatter) and ``render`` (diagnostics as text, JSON, SARIF, GitHub annotations).
+``fmt`` (formatter); ``dot`` imports the original's DOT files. Diagnostics are rendered as
+text, JSON, SARIF or GitHub annotations by :mod:`rgdsl.diag.render`, for every stage.
 The language is specified in ``docs/language.md``; every diagnostic code is listed in
 ``docs/diagnostics.md``.
 """

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.lang import ast
-from rgdsl.lang.unparse import format_angle, format_number
+from rgdsl.lang.printer import format_angle, format_number
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
 from rgdsl.lsp.positions import LineIndex
 

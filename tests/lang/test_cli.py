@@ -9,6 +9,8 @@ import pytest
 from click.testing import CliRunner
 from rgdsl.cli.main import main
 
+from rgdsl.lang.codes import CODES
+
 CASES = Path(__file__).parent / "cases"
 BAD = str(CASES / "invalid" / "unknown_names.rg")
 WARN = str(CASES / "warnings" / "unused.rg")
@@ -74,6 +76,8 @@ def test_sarif_is_a_2_1_0_log_with_rules_and_regions() -> None:
     run_ = doc["runs"][0]
     rules = [r["id"] for r in run_["tool"]["driver"]["rules"]]
     assert rules == ["RG202", "RG201"]
+    described = run_["tool"]["driver"]["rules"][1]["shortDescription"]["text"]
+    assert described == CODES["RG201"][1]
     result = run_["results"][1]
     assert result["ruleId"] == "RG201" and result["level"] == "error"
     assert rules[result["ruleIndex"]] == "RG201"

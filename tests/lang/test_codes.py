@@ -12,7 +12,7 @@ from rgdsl.lang.codes import CODES
 ROOT = Path(__file__).resolve().parents[2]
 DOC = (ROOT / "docs" / "diagnostics.md").read_text()
 FRONT_END = [
-    p for p in (ROOT / "rgdsl" / "lang").glob("*.py") if p.name not in {"unparse.py", "codes.py"}
+    p for p in (ROOT / "rgdsl" / "lang").glob("*.py") if p.name not in {"printer.py", "codes.py"}
 ]
 
 

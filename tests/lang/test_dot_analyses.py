@@ -10,7 +10,7 @@ from __future__ import annotations
 from rgdsl.diag import Severity
 from rgdsl.lang import compile_source
 from rgdsl.lang.dot import import_dot
-from rgdsl.lang.unparse import grammar_to_rg
+from rgdsl.lang.printer import grammar_to_rg
 
 #: ``robot`` grows a ``limb``, which no rule rewrites (RG320, and the start symbol with it);
 #: ``shrink`` needs a ``bud`` that no rule makes (RG323).

@@ -36,11 +36,11 @@ from shared_data import ORIGINALS, in_ci
 
 from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import Diagnostic
+from rgdsl.diag.render import FileReport, render_human
 from rgdsl.lang.compile import compile_bytes
 from rgdsl.lang.dot import decode_dot, import_dot, printed_size_error
 from rgdsl.lang.fmt import format_text
-from rgdsl.lang.render import FileReport, render_human
-from rgdsl.lang.unparse import grammar_to_rg
+from rgdsl.lang.printer import grammar_to_rg
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).parent

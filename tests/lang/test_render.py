@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from rgdsl.diag import Diagnostic, Severity, Span
-from rgdsl.lang.render import FileReport, render_github, render_human
+from rgdsl.diag.render import FileReport, render_github, render_human
 
 
 def test_caret_underlines_the_span_under_tabs() -> None:
@@ -37,7 +37,7 @@ def _errors(path: str, count: int) -> list[Diagnostic]:
 
 def test_human_output_splits_each_source_once_not_once_per_diagnostic(monkeypatch) -> None:
     """Splitting per diagnostic made a 2 MiB file with 75,000 errors take minutes."""
-    from rgdsl.lang import render
+    from rgdsl.diag import render
 
     calls: list[int] = []
     real = render._source_lines

@@ -19,7 +19,7 @@ from rgdsl.derive.rule import (
     RhsNode,
     Rule,
 )
-from rgdsl.lang.unparse import grammar_to_rg
+from rgdsl.lang.printer import grammar_to_rg
 
 SYMBOLS = (
     Symbol("a", "node", False),

@@ -22,7 +22,7 @@ from rgdsl.derive.rule import (
 )
 from rgdsl.diag import GrammarError
 from rgdsl.lang.dot import load_dot
-from rgdsl.lang.unparse import format_angle, format_number, grammar_to_rg
+from rgdsl.lang.printer import format_angle, format_number, grammar_to_rg
 
 CASES = Path(__file__).resolve().parent / "dot_cases"
 ORIGINAL_FILES = (

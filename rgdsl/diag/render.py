@@ -1,7 +1,11 @@
 """Diagnostics → text for people and machines: human (rustc-style), JSON, SARIF 2.1.0, GitHub.
 
-Nothing here prints; each function returns a string, and ``cli/`` decides where it goes. All
-positions are 1-based, as in :class:`~rgdsl.diag.Span`, SARIF and GitHub annotations.
+It sits beside :class:`~rgdsl.diag.Diagnostic` rather than in any stage because it renders
+any stage's diagnostics alike (grammar files, DOT imports, terrain files, design files): it knows
+diagnostics and source text only, and is told what it cannot know (a grammar's summary, a
+code's one-line description). Nothing here prints; each function returns a string, and
+``cli/`` decides where it goes. All positions are 1-based, as in :class:`~rgdsl.diag.Span`,
+SARIF and GitHub annotations.
 
 Human layout::
 
@@ -16,15 +20,14 @@ Human layout::
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
-from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import Diagnostic, Severity
-from rgdsl.lang.codes import summary
 
 __all__ = [
+    "CompiledSummary",
     "FileReport",
     "diagnostic_to_dict",
     "render_github",
@@ -37,13 +40,27 @@ SCHEMA_VERSION = 1
 INFORMATION_URI = "https://github.com/rgdsl/rgdsl/blob/main/docs/diagnostics.md"
 
 
+class CompiledSummary(Protocol):
+    """What a report shows of a file that compiled (a :class:`~rgdsl.derive.grammar.Grammar`
+    has it): its name, its rules and its content hash."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def rules(self) -> Sequence[Any]: ...
+
+    @property
+    def content_hash(self) -> str: ...
+
+
 @dataclass
 class FileReport:
     """The outcome of checking one file: its diagnostics and, if it compiled, its grammar."""
 
     path: str
     diagnostics: list[Diagnostic]
-    grammar: Grammar | None = None
+    grammar: CompiledSummary | None = None
     text: str | None = field(default=None, repr=False)
 
     @property
@@ -205,8 +222,15 @@ def render_json(reports: Sequence[FileReport]) -> str:
 _SARIF_LEVEL = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE: "note"}
 
 
-def render_sarif(reports: Sequence[FileReport]) -> str:
-    """A SARIF 2.1.0 log with one run; each code used appears in ``tool.driver.rules``."""
+def _no_summary(code: str) -> str:
+    return "unknown diagnostic code"
+
+
+def render_sarif(
+    reports: Sequence[FileReport], *, summary: Callable[[str], str] = _no_summary
+) -> str:
+    """A SARIF 2.1.0 log with one run; each code used appears in ``tool.driver.rules``, with
+    ``summary(code)`` as its short description (e.g. :func:`rgdsl.lang.codes.summary`)."""
     results = []
     used: list[str] = []
     for r in reports:
