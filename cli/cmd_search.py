@@ -23,7 +23,6 @@ from rgdsl.cli.options import (
     execution_options,
     profile_option,
     sets_option,
-    terrain_option,
 )
 
 __all__ = ["search"]
@@ -33,7 +32,20 @@ DEFAULT_ALGOS = ("ghs", "mcts", "random")
 
 @click.command("search")
 @click.argument("grammar")
-@terrain_option
+@click.option(
+    "--terrain",
+    default="flat",
+    show_default=True,
+    help="Terrain name or file; several separated by commas (flat,ridged) evaluate every "
+    "design on each and score it by --combine.",
+)
+@click.option(
+    "--combine",
+    default=None,
+    metavar="mean|min|weighted:W1,W2,...",
+    help="How several terrains' rewards become the one the search learns from: their mean "
+    "(default), the worst one, or a weighted sum with one weight per terrain.",
+)
 @click.option(
     "--algo",
     type=click.Choice(DEFAULT_ALGOS),
@@ -65,7 +77,7 @@ DEFAULT_ALGOS = ("ghs", "mcts", "random")
     "--option",
     "options",
     multiple=True,
-    metavar="KEY=VALUE",
+    metavar="FIELD=VALUE",
     help="Set a backend hyperparameter (e.g. max_tries=100).",
 )
 @click.option(
@@ -101,7 +113,8 @@ def search(
     """Search GRAMMAR's designs for the best robot on --terrain.
 
     Every evaluation is saved in --store the moment it finishes; run the same command again
-    to resume after Ctrl-C or a crash.
+    to resume after Ctrl-C or a crash. With several terrains, each one's result is stored
+    too: `rgc best --combine` and `rgc pareto` re-score them without simulating.
     """
     from rgdsl.cli.paths import check_output
     from rgdsl.cli.search_display import SearchDisplay
@@ -153,3 +166,5 @@ def search(
     if summary.exhausted:
         click.echo("the design space is exhausted (no valid design left to propose)", err=True)
     click.echo(f"results: {where}  (rgc best {where}; rgc plot {where})")
+    if request.combine is not None or "," in request.terrain:
+        click.echo(f"per-terrain results: rgc best {where} --combine min; rgc pareto {where}")

@@ -58,6 +58,8 @@ FORBIDDEN: dict[str, set[str]] = {
     "app": {"cli", "lsp"},
     # the report: a top layer beside the composition layer, reading stores and drawing them
     "report": {"cli", "lsp", "app"},
+    # Pareto analysis: reads stores and draws designs; the report may use it, so not app
+    "pareto": {"cli", "lsp", "app", "report", "exec", "control"},
 }
 
 

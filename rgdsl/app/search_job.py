@@ -30,11 +30,13 @@ from typing import TYPE_CHECKING, Any
 
 from rgdsl.app.evaluator import SimEvaluator
 from rgdsl.app.grammars import load_grammar_arg
+from rgdsl.app.multi_terrain import search_evaluator
 from rgdsl.diag import ConfigError
 
 if TYPE_CHECKING:
     from rgdsl.derive.grammar import Grammar
     from rgdsl.search import GrammarSpace, Progress, SearchBackend, SearchSummary
+    from rgdsl.search.objectives import MultiTerrainEvaluator
     from rgdsl.store import SearchMeta
 
 __all__ = [
@@ -61,7 +63,11 @@ class SearchRequest:
 
     grammar: str
     iterations: int
+    #: one terrain, or several separated by commas (every design is evaluated on each and
+    #: scored by ``combine``, see :mod:`rgdsl.app.multi_terrain`)
     terrain: str = "flat"
+    #: ``mean``, ``min`` or ``weighted:W1,W2,...`` for several terrains (default ``mean``)
+    combine: str | None = None
     backend: str = "ghs"
     seed: int = 0
     jobs: int = 1
@@ -96,10 +102,13 @@ class SearchJob:
     grammar: Grammar
     space: GrammarSpace
     backend: SearchBackend
-    evaluator: SimEvaluator
+    #: a SimEvaluator, or a MultiTerrainEvaluator of one per terrain
+    evaluator: SimEvaluator | MultiTerrainEvaluator
     meta: SearchMeta
     store_path: Path
     checkpoint_every: int
+    #: MuJoCo threads per evaluation
+    threads: int = 1
 
     @property
     def backend_name(self) -> str:
@@ -121,7 +130,7 @@ class SearchJob:
         from rgdsl.store import Store
 
         r = self.request
-        pool = search_executor(r.executor, r.jobs, self.evaluator.nthread or 1, r.eval_timeout)
+        pool = search_executor(r.executor, r.jobs, self.threads, r.eval_timeout)
         try:
             store, resumed = Store.open_or_create(self.store_path, self.meta)
         except BaseException:
@@ -157,6 +166,7 @@ def prepare_search(request: SearchRequest) -> SearchJob:
     design is simulated.
     """
     from rgdsl.search import GrammarSpace, get_backend
+    from rgdsl.search.objectives import parse_terrains
     from rgdsl.store import SearchMeta
 
     r = request
@@ -166,15 +176,15 @@ def prepare_search(request: SearchRequest) -> SearchJob:
     grammar = load_grammar_arg(r.grammar)
     space = GrammarSpace(grammar, max_depth=r.depth)
     nthread = threads_per_evaluation(r.executor, r.jobs, r.threads)
-    evaluator = SimEvaluator(
-        r.terrain, r.profile, dict(r.overrides), nthread=nthread, actuator=r.actuator
+    evaluator = search_evaluator(
+        r.terrain, r.combine, r.profile, r.overrides, nthread=nthread, actuator=r.actuator
     )
     backend = cls(space, config, seed=r.seed)
     meta = SearchMeta(
         grammar_name=grammar.name,
         grammar_hash=grammar.content_hash,
         grammar_text=grammar.source_text or "",
-        terrain=r.terrain,
+        terrain=",".join(parse_terrains(r.terrain)),
         evaluator_config=evaluator.identity(),
         search_config={
             **backend.config_dict(),
@@ -195,6 +205,7 @@ def prepare_search(request: SearchRequest) -> SearchJob:
         meta=meta,
         store_path=r.store_path or default_store_path(r.backend),
         checkpoint_every=r.checkpoint_every or cls.default_checkpoint_every,
+        threads=nthread,
     )
 
 

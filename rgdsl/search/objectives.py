@@ -135,10 +135,14 @@ class Combination:
 
     def outcome(self, parts: Sequence[TerrainOutcome]) -> Outcome:
         """The combined outcome of one part per terrain (in :attr:`terrains` order), which it
-        carries along; invalid if any part is, with a reason naming each invalid terrain."""
-        bad = [p for p in parts if p.reward is None]
+        carries along; invalid if any part is, with a reason naming each invalid terrain
+        (``invalid on flat, ridged: self-collision ...`` where they agree)."""
+        bad: dict[str, list[str]] = {}  # reason -> terrains (one reason is usually all's)
+        for p in parts:
+            if p.reward is None:
+                bad.setdefault(p.reason or "invalid", []).append(p.terrain)
         if bad:
-            reason = "; ".join(f"invalid on {p.terrain}: {p.reason or 'invalid'}" for p in bad)
+            reason = "; ".join(f"invalid on {', '.join(ts)}: {why}" for why, ts in bad.items())
             return Outcome(None, reason, tuple(parts))
         return Outcome(self.value([p.reward for p in parts]), "", tuple(parts))  # type: ignore[misc]
 

@@ -98,6 +98,11 @@ def test_invalid_on_one_terrain_is_invalid_with_that_terrain_named() -> None:
     assert [p.terrain for p in out.parts] == ["flat", "ridged", "wall"]
 
 
+def test_terrains_invalid_for_the_same_reason_share_it() -> None:
+    out = Combination.parse("min", ("flat", "ridged", "wall")).outcome(_parts(None, None, 4.0))
+    assert out.reason == "invalid on flat, ridged: self-collision"
+
+
 def test_the_evaluator_runs_every_terrain_and_keeps_each_result() -> None:
     space = ToySpace()
     state = space.initial()
