@@ -61,6 +61,13 @@ def _number(value: float | None, digits: int = 4) -> str:
     return "—" if value is None else f"{value:.{digits}f}"
 
 
+def _settings(run: RunContents, read: Callable[[dict[str, Any]], Any]) -> str:
+    """One evaluator setting across the store's terrains: each distinct value once."""
+    identities = [identity for _, _, identity in run.evaluators] or [run.meta.evaluator_config]
+    values = sorted({str(v) for v in map(read, identities) if v is not None})
+    return ", ".join(values) or "not recorded"
+
+
 def _configuration(run: RunContents) -> Section:
     meta = run.meta
     wall = sum(r.wall_time for r in run.evaluations)
@@ -73,8 +80,9 @@ def _configuration(run: RunContents) -> Section:
         ("backend", meta.backend),
         ("seed", meta.seed),
         ("batch (-j)", meta.batch),
-        ("evaluator profile", config.get("profile", "not recorded")),
-        ("actuator", (config.get("actuator") or {}).get("model", "not recorded")),
+        ("evaluator profile", _settings(run, lambda i: i.get("profile"))),
+        ("actuator", _settings(run, lambda i: (i.get("actuator") or {}).get("model"))),
+        ("combined score", meta.combine or "one terrain"),
         ("created", meta.created),
         ("rgdsl version", meta.rgdsl_version or "not recorded"),
         ("evaluations", f"{len(run.evaluations):,}"),

@@ -197,3 +197,12 @@ def test_the_pareto_section_lists_each_front_with_rewards_and_rule_names(tmp_pat
 
 def test_a_single_terrain_store_has_no_pareto_section(random_store: Path) -> None:
     assert 'id="pareto"' not in build_report(random_store, NO_PICTURES)
+
+
+def test_a_multi_terrain_configuration_names_its_terrains_settings(tmp_path: Path) -> None:
+    from report_stores import multi_terrain
+
+    page = build_report(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS), NO_PICTURES)
+    assert "<th>evaluator profile</th><td>tiny</td>" in page
+    assert "<th>combined score</th><td>mean</td>" in page
+    assert "<th>terrain</th><td>flat,ridged</td>" in page
