@@ -14,14 +14,6 @@ from typing import Any
 import click
 
 
-def _robot_and_graph(design: Path) -> tuple[Any, Any]:
-    from rgdsl.derive.designfile import load_design
-    from rgdsl.robot.build import build_robot
-
-    loaded = load_design(design, require_complete=True)
-    return build_robot(loaded.graph), loaded.graph
-
-
 def _write_provenance(path: Path, robot: Any, graph: Any) -> None:
     from dataclasses import asdict
 
@@ -79,13 +71,14 @@ def export(
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import check_design
     from rgdsl.mjcf.emit import to_xml_string
+    from rgdsl.robot.load import robot_and_graph
     from rgdsl.terrain import load_terrain
 
     for path, option in ((output, "-o"), (provenance, "--provenance")):
         if path is not None:
             check_output(path, option)
     silence_mujoco_warnings()  # no MUJOCO_LOG.TXT in the working directory
-    robot, graph = _robot_and_graph(design)
+    robot, graph = robot_and_graph(design)
     terrain = None if robot_only else load_terrain(terrain_name)
     if not allow_invalid:
         invalid = check_design(robot, graph=graph)

@@ -12,29 +12,13 @@ from typing import TYPE_CHECKING, Any
 
 from rgdsl.envs.env import RobotEnv
 from rgdsl.envs.reward import forward_reward
+from rgdsl.robot.load import load_robot  # the one robot loader, re-exported for env users
 
 if TYPE_CHECKING:
     from rgdsl.mjcf.actuators import ActuatorConfig
-    from rgdsl.robot.model import Robot
     from rgdsl.terrain.model import Terrain
 
 __all__ = ["RobotEnv", "forward_reward", "load_robot", "make_env"]
-
-
-def load_robot(robot_or_design: Any) -> Robot:
-    """A :class:`Robot` from a Robot, a design graph, or a design file path."""
-    from rgdsl.robot.model import Robot
-
-    if isinstance(robot_or_design, Robot):
-        return robot_or_design
-    from rgdsl.robot.build import build_robot
-
-    if isinstance(robot_or_design, str | Path):
-        from rgdsl.derive.designfile import load_design
-
-        design = load_design(robot_or_design, require_complete=True)
-        return build_robot(design.graph)
-    return build_robot(robot_or_design)
 
 
 def make_env(

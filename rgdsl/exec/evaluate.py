@@ -25,6 +25,7 @@ from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
 from rgdsl.diag import DeriveError, DesignFileError, MjcfCompileError, RgError
 from rgdsl.exec.mujoco_log import silence_mujoco_warnings
+from rgdsl.robot.load import complete_design, load_robot
 
 if TYPE_CHECKING:
     import mujoco
@@ -219,40 +220,6 @@ def load_result(path: str | Path) -> EvalResult:
     return EvalResult.from_json(text, source=str(path))
 
 
-def _complete_design(design: Any) -> Any:
-    """The robot or the complete design graph of ``design``; DeriveError when partial.
-
-    A partial design is the caller's mistake (nothing could be evaluated), unlike a complete
-    design that fails to become a simulable robot, which is a result (:func:`_refusal`).
-    """
-    from rgdsl.robot.model import Robot
-
-    if isinstance(design, Robot):
-        return design
-    import networkx as nx
-
-    from rgdsl.derive import is_complete, nonterminals
-
-    if not isinstance(design, nx.Graph):  # a loaded design file (rgdsl.derive.designfile)
-        design = getattr(design, "graph", design)
-    if not is_complete(design):
-        nodes, edges = nonterminals(design)
-        raise DeriveError(
-            f"the design is partial ({len(nodes)} nonterminal node(s), {len(edges)} "
-            f"nonterminal edge(s) left), so it has no robot to evaluate; derive it until it "
-            f"is complete."
-        )
-    return design
-
-
-def _robot_of(design: nx.MultiDiGraph | Robot) -> Robot:
-    from rgdsl.robot import build_robot
-    from rgdsl.robot.model import Robot
-
-    design = _complete_design(design)
-    return design if isinstance(design, Robot) else build_robot(design)
-
-
 def _refusal(err: RgError) -> str:
     """The reason, in one sentence, that a complete design cannot be simulated."""
     if isinstance(err, MjcfCompileError) and isinstance(err.__cause__, ValueError):
@@ -296,7 +263,7 @@ def build_model(
     silence_mujoco_warnings()
     terrain_obj, _ = _terrain_of(terrain)
     config = ActuatorConfig.of(actuator or None)
-    return compile_model(_robot_of(design), terrain_obj, config=config, validate=False)
+    return compile_model(load_robot(design), terrain_obj, config=config, validate=False)
 
 
 def resolve_config(
@@ -398,7 +365,7 @@ def evaluate(
         "design": label,
         "actuator": actuators.to_dict(),
     }
-    design = _complete_design(design)
+    design = complete_design(design)  # a partial design is the caller's mistake: an error
     try:  # the robot alone: whatever fails here is this design's own doing
         robot = design if isinstance(design, Robot) else build_robot(design)
         graph = None if design is robot else design  # names links by rule and type
