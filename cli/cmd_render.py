@@ -39,6 +39,16 @@ def _replayed(path: Path) -> EvalResult:
 #: The longest episode a time-lapse replays (10 minutes at 240 Hz: 144,000 steps, seconds of CPU).
 MAX_TIMELAPSE_SECONDS = 600
 
+
+def _check_timelapse_length(seconds: float) -> None:
+    if seconds > MAX_TIMELAPSE_SECONDS:
+        raise ConfigError(
+            f"--seconds {seconds:g}: a time-lapse replays the whole episode before drawing it, "
+            f"and more than {MAX_TIMELAPSE_SECONDS} s of simulation would take minutes; "
+            f"shorten it (the controls of `rgc eval` last a few seconds)."
+        )
+
+
 #: The most memory the frames of one video may take (they are all held before writing).
 MAX_VIDEO_BYTES = 2 * 1024**3
 
@@ -137,6 +147,8 @@ def render(
         check_output(video, "--video", suffixes=(".gif", ".mp4"))
     if timelapse is not None:
         check_output(timelapse, "--timelapse", suffixes=(".png",))
+        if seconds is not None:
+            _check_timelapse_length(seconds)
     result = _replayed(controls_path) if controls_path is not None else None
     select_gl_backend()
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
@@ -192,12 +204,8 @@ def render(
         seconds = len(controls) * interval * model.opt.timestep if controls is not None else 4.0
     if video is not None:
         _check_video_size(seconds, fps, width, height)
-    if timelapse is not None and seconds > MAX_TIMELAPSE_SECONDS:
-        raise ConfigError(
-            f"--seconds {seconds:g}: a time-lapse replays the whole episode before drawing it, "
-            f"and more than {MAX_TIMELAPSE_SECONDS} s of simulation would take minutes; "
-            f"shorten it (the controls of `rgc eval` last a few seconds)."
-        )
+    if timelapse is not None:
+        _check_timelapse_length(seconds)
     with atomic_output(output, "-o") as temp:
         write_image(temp, render_still(model, config))
     click.echo(f"wrote {output}", err=True)
