@@ -40,6 +40,7 @@ from rgdsl.derive.grammar import Grammar, Symbol
 from rgdsl.derive.rule import EdgeLabel, NodeLabel, RhsEdge, RhsNode, Rule
 from rgdsl.diag import Diagnostic, GrammarError, Severity
 from rgdsl.lang.syntax import keywords
+from rgdsl.lang.values import JOINT_ATTRS, LINK_ATTRS, WRITTEN_UNITS, AttrSpec
 
 __all__ = ["format_angle", "format_number", "grammar_to_rg"]
 
@@ -76,15 +77,21 @@ def _vec(values: Iterable[float]) -> str:
     return "[" + ", ".join(format_number(v) for v in values) + "]"
 
 
+def _quantity(name: str, spec: AttrSpec, value: float) -> str:
+    """``name: value unit``, in the attribute's written unit (:data:`WRITTEN_UNITS`)."""
+    unit = f" {WRITTEN_UNITS[spec.dimension]}" if spec.dimension else ""
+    return f"{name}: {format_number(value)}{unit}"
+
+
 def _link_items(attrs: LinkAttrs) -> list[str]:
     d = LinkAttrs()
     items = []
     if attrs.shape != d.shape:
         items.append(f"shape: {attrs.shape}")
-    for name, unit in (("length", " m"), ("radius", " m"), ("density", " kg/m"), ("friction", "")):
+    for name in ("length", "radius", "density", "friction"):
         value = getattr(attrs, name)
         if value != getattr(d, name):
-            items.append(f"{name}: {format_number(value)}{unit}")
+            items.append(_quantity(name, LINK_ATTRS[name], value))
     if attrs.color != d.color:
         items.append(f"color: {_vec(attrs.color)}")
     if attrs.base != d.base:
@@ -103,10 +110,10 @@ def _joint_items(attrs: JointAttrs) -> list[str]:
         )
     if attrs.axis != d.axis:
         items.append(f"axis: {_vec(attrs.axis)}")
-    for name, unit in (("kp", ""), ("kd", ""), ("torque", " N*m")):
+    for name in ("kp", "kd", "torque"):
         value = getattr(attrs, name)
         if value != getattr(d, name):
-            items.append(f"{name}: {format_number(value)}{unit}")
+            items.append(_quantity(name, JOINT_ATTRS[name], value))
     if attrs.control != d.control:
         items.append(f"control: {attrs.control}")
     if attrs.limits is not None:
@@ -119,7 +126,6 @@ def _joint_items(attrs: JointAttrs) -> list[str]:
 
 def _override_items(overrides: tuple[tuple[str, object], ...]) -> list[str]:
     """Per-node link overrides, ``(field, SI value)`` pairs, as ``.rg`` attribute items."""
-    units = {"length": " m", "radius": " m", "density": " kg/m"}
     items = []
     for key, value in overrides:
         if key == "color":
@@ -129,7 +135,7 @@ def _override_items(overrides: tuple[tuple[str, object], ...]) -> list[str]:
         elif key == "shape":
             items.append(f"shape: {value}")
         else:
-            items.append(f"{key}: {format_number(value)}{units.get(key, '')}")  # type: ignore[arg-type]
+            items.append(_quantity(key, LINK_ATTRS[key], value))  # type: ignore[arg-type]
     return items
 
 

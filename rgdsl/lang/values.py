@@ -37,6 +37,7 @@ from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
 
 __all__ = [
+    "DIMENSION_NAMES",
     "EDGE_ONLY_ATTRS",
     "JOINT_ATTRS",
     "LINK_ATTRS",
@@ -44,10 +45,13 @@ __all__ = [
     "MIN_AXIS_NORM",
     "MIN_DENSITY",
     "MIN_SIZE",
+    "SI_UNITS",
     "UNITS",
+    "WRITTEN_UNITS",
     "AttrSpec",
     "convert",
     "did_you_mean",
+    "units_of",
 ]
 
 Dimension = Literal["length", "angle", "linear_density", "torque"]
@@ -64,12 +68,32 @@ UNITS: dict[str, tuple[Dimension, Callable[[float], float]]] = {
     "N*m": ("torque", lambda v: v),
     "Nm": ("torque", lambda v: v),
 }
-_DIMENSION_WORDS = {
-    "length": "a length (m, cm, mm)",
-    "angle": "an angle (deg, rad)",
-    "linear_density": "a mass per length (kg/m, g/m)",
-    "torque": "a torque (N*m, Nm)",
+#: The unit each dimension is stored in: what the attrs records hold and messages quote.
+SI_UNITS: dict[Dimension, str] = {
+    "length": "m",
+    "angle": "rad",
+    "linear_density": "kg/m",
+    "torque": "N*m",
 }
+#: The unit values are written in (by the ``.rg`` printer, the examples of messages and the
+#: editor): SI, but degrees for angles, which people read (the printer falls back to ``rad``
+#: where degrees would not give the same radians back).
+WRITTEN_UNITS: dict[Dimension, str] = {**SI_UNITS, "angle": "deg"}
+#: Each dimension in words, for messages and hovers.
+DIMENSION_NAMES: dict[Dimension, str] = {
+    "length": "a length",
+    "angle": "an angle",
+    "linear_density": "a mass per length",
+    "torque": "a torque",
+}
+
+
+def units_of(dimension: Dimension) -> tuple[str, ...]:
+    """Every unit spelling of ``dimension``, in the order of :data:`UNITS`."""
+    return tuple(unit for unit, (unit_dim, _) in UNITS.items() if unit_dim == dimension)
+
+
+_DIMENSION_WORDS = {d: f"{name} ({', '.join(units_of(d))})" for d, name in DIMENSION_NAMES.items()}
 
 Kind = Literal["number", "enum", "bool", "vec3", "color", "rotation", "angle_pair"]
 
@@ -173,9 +197,7 @@ def _shown(text: str, limit: int = 24) -> str:
 
 
 def _si_unit(dimension: Dimension | None) -> str:
-    return {"length": " m", "angle": " rad", "linear_density": " kg/m", "torque": " N*m"}.get(
-        dimension or "", ""
-    )
+    return f" {SI_UNITS[dimension]}" if dimension else ""
 
 
 def _to_si(q: ast.Quantity, name: str, dimension: Dimension | None, value: float) -> float:
@@ -202,8 +224,7 @@ def _to_si(q: ast.Quantity, name: str, dimension: Dimension | None, value: float
     if q.unit not in UNITS:
         # Suggest only units of the attribute's own dimension: the closest spelling of all
         # units turned `radius: 2 kg` into `kg/m`, a density, which is wrong for a radius.
-        own = [unit for unit, (unit_dim, _) in UNITS.items() if unit_dim == dimension]
-        hint = did_you_mean(q.unit, own)
+        hint = did_you_mean(q.unit, units_of(dimension))
         raise _Bad(
             _err(
                 "RG206",
@@ -235,9 +256,7 @@ def _minimum_help(name: str) -> str | None:
 
 
 def _default_unit(dimension: Dimension | None) -> str:
-    return {"length": "m", "angle": "deg", "linear_density": "kg/m", "torque": "N*m"}.get(
-        dimension or "", ""
-    )
+    return WRITTEN_UNITS[dimension] if dimension else ""
 
 
 def _example(dimension: Dimension | None) -> str | None:

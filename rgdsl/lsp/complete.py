@@ -28,8 +28,8 @@ from lark import UnexpectedInput
 from lsprotocol import types
 
 from rgdsl.lang.syntax import get_parser, keyword_terminals, statement_keywords
-from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
-from rgdsl.lsp.describe import DIMENSION_UNITS, attr_schema, spec_text
+from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec, units_of
+from rgdsl.lsp.describe import attr_schema, spec_text
 from rgdsl.lsp.index import Index
 from rgdsl.lsp.statements import EXPECTS_NAME
 
@@ -199,7 +199,7 @@ def _value_items(key: str, owner: str, after_number: bool) -> list[types.Complet
     unit_kind = types.CompletionItemKind.Unit
     value_kind = types.CompletionItemKind.Value
     if spec.kind == "number" and spec.dimension:
-        units = DIMENSION_UNITS[spec.dimension]
+        units = units_of(spec.dimension)
         if after_number:
             return [_item(u, unit_kind, spec_text(key, spec)) for u in units]
         number = _DEFAULT_NUMBER[spec.dimension]

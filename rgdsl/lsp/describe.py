@@ -10,7 +10,15 @@ from __future__ import annotations
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.lang import ast
 from rgdsl.lang.printer import format_angle, format_number
-from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec
+from rgdsl.lang.values import (
+    DIMENSION_NAMES,
+    EDGE_ONLY_ATTRS,
+    JOINT_ATTRS,
+    LINK_ATTRS,
+    WRITTEN_UNITS,
+    AttrSpec,
+    units_of,
+)
 from rgdsl.lsp.positions import LineIndex
 
 __all__ = [
@@ -20,16 +28,6 @@ __all__ = [
     "spec_text",
     "value_text",
 ]
-
-#: SI unit printed for each dimension
-SI_UNIT = {"length": "m", "angle": "deg", "linear_density": "kg/m", "torque": "N*m"}
-#: the units a dimension accepts, for completion and hover
-DIMENSION_UNITS = {
-    "length": ("m", "cm", "mm"),
-    "angle": ("deg", "rad"),
-    "linear_density": ("kg/m", "g/m"),
-    "torque": ("N*m", "Nm"),
-}
 
 
 def _vec(values: tuple[float, ...]) -> str:
@@ -57,7 +55,7 @@ def value_text(name: str, attrs: LinkAttrs | JointAttrs) -> str:
         return value
     if isinstance(value, tuple):
         return _vec(value)
-    unit = SI_UNIT.get(spec.dimension or "")
+    unit = WRITTEN_UNITS[spec.dimension] if spec.dimension else ""
     return format_number(value) + (f" {unit}" if unit else "")
 
 
@@ -65,14 +63,8 @@ def spec_text(name: str, spec: AttrSpec) -> str:
     """What an attribute takes, in words: ``a length (m, cm, mm)``, ``one of hinge, fixed``."""
     if spec.kind == "number":
         if spec.dimension:
-            units = ", ".join(DIMENSION_UNITS[spec.dimension])
-            what = {
-                "length": "a length",
-                "angle": "an angle",
-                "linear_density": "a mass per length",
-                "torque": "a torque",
-            }[spec.dimension]
-            text = f"{what} ({units})"
+            units = ", ".join(units_of(spec.dimension))
+            text = f"{DIMENSION_NAMES[spec.dimension]} ({units})"
         else:
             text = "a plain number (no unit)"
         if spec.positive:
