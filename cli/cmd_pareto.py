@@ -116,6 +116,10 @@ def pareto(
 
     if output is not None:
         check_output(output, "-o", suffixes=(".png", ".pdf", ".svg"))
+        if thumbnails:  # before a search imports MuJoCo: it reads MUJOCO_GL once
+            from rgdsl.mjcf.render import select_gl_backend
+
+            select_gl_backend()
     names = parse_terrains(terrains, option="--terrains") if terrains is not None else None
     if _is_store(source):
         if iterations is not None or store_path is not None:

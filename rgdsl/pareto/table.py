@@ -76,6 +76,10 @@ class TerrainTable:
         """The front of every group of :meth:`groups`."""
         return {group: self.front(group) for group in self.groups()}
 
+    def designs_of(self, indices: Iterable[int]) -> list[str]:
+        """The design hashes of row ``indices`` (a front, say)."""
+        return [self.designs[int(i)].design_hash for i in indices]
+
     def valid_on(self, terrains: Sequence[str]) -> np.ndarray:
         """Which designs are valid on all of ``terrains``."""
         return self.valid[:, self.columns(terrains)].all(axis=1)
