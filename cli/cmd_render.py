@@ -169,14 +169,12 @@ def render(
     from rgdsl.terrain import load_terrain
 
     silence_mujoco_warnings()  # no MUJOCO_LOG.TXT in the working directory
-    from rgdsl.derive.designfile import load_design
     from rgdsl.mjcf.compile import check_design, describe_link
-    from rgdsl.robot.build import build_robot
+    from rgdsl.robot.load import robot_and_graph
 
     terrain_name = _terrain(terrain_name, result)
     actuator = ActuatorConfig.of((result.actuator if result is not None else None) or None)
-    graph = load_design(design, require_complete=True).graph
-    robot = build_robot(graph)
+    robot, graph = robot_and_graph(design)
     invalid = check_design(robot, config=actuator, graph=graph)
     if invalid is not None and not allow_invalid:
         raise invalid

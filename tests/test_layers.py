@@ -56,8 +56,8 @@ FORBIDDEN: dict[str, set[str]] = {
     "lsp": {"robot", "terrain", "mjcf", "control", "exec", "search", "store", "cli"},
     # the composition layer: every stage below it, nothing above it
     "app": {"cli", "lsp"},
-    # the report: a top layer beside the composition layer, reading stores and drawing them
-    "report": {"cli", "lsp", "app"},
+    # the report: a top layer over the composition layer, reading stores and drawing them
+    "report": {"cli", "lsp"},
     # Pareto analysis: reads stores and draws designs; the report may use it, so not app
     "pareto": {"cli", "lsp", "app", "report", "exec", "control"},
 }
@@ -91,11 +91,12 @@ def test_package_respects_the_pipeline_direction(package: str) -> None:
 
 
 def test_no_stage_imports_the_application_layer() -> None:
-    """``rgdsl.app`` composes the stages; a stage that imported it would run in a circle."""
+    """``rgdsl.app`` composes the stages; a stage that imported it would run in a circle.
+    Only the report, which sits on top like the CLI, may use it (its ranking)."""
     offenders = {
         str(f.relative_to(ROOT.parent))
         for f in ROOT.rglob("*.py")
-        if "app" not in f.relative_to(ROOT).parts and "app" in _imports(f)
+        if not {"app", "report"} & set(f.relative_to(ROOT).parts) and "app" in _imports(f)
     }
     assert not offenders, sorted(offenders)
 

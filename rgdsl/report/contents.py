@@ -112,18 +112,12 @@ def read_run(path: str | Path) -> RunContents:
 
 
 def top_designs(run: RunContents, count: int) -> list[EvaluationRecord]:
-    """The ``count`` best designs, each once with its best valid evaluation.
+    """The ``count`` best designs, each once with its best valid evaluation, ranked as
+    ``rgc best`` ranks them (:func:`rgdsl.app.ranking.rank`: a design's value is the best
+    reward it got, the paper's V̂; ties go to the one found first)."""
+    from rgdsl.app.ranking import rank
 
-    As ``rgc best`` ranks them (the paper's V̂: a design's value is the best reward it got),
-    ties broken by which was found first.
-    """
-    best: dict[str, EvaluationRecord] = {}
-    for r in run.valid:
-        seen = best.get(r.design_hash)
-        if seen is None or (r.reward or 0.0) > (seen.reward or 0.0):
-            best[r.design_hash] = r
-    ranked = sorted(best.values(), key=lambda r: (-(r.reward or 0.0), r.eval_index))
-    return ranked[:count]
+    return [ranked.record for ranked in rank(run.evaluations, count)]
 
 
 @dataclass(frozen=True)
