@@ -10,13 +10,16 @@ from click.testing import CliRunner
 from rgdsl.store import EvaluationRecord, SearchMeta, Store, TrainingRecord
 
 
-def searched(path: Path, *, algo: str = "random", iterations: int = 4, seed: int = 0) -> Path:
-    """A real search of the standard grammar on flat with the tiny MPPI profile."""
+def searched(
+    path: Path, *, algo: str = "random", iterations: int = 4, seed: int = 0, terrain="flat"
+) -> Path:
+    """A real search of the standard grammar with the tiny MPPI profile (``terrain`` may
+    name several, ``flat,ridged``: a multi-terrain search scored by their mean)."""
     from rgdsl.cli.main import main
 
     args = [
         "search", "standard", "--algo", algo, "-n", str(iterations), "--profile", "tiny",
-        "--depth", "16", "--seed", str(seed), "--store", str(path),
+        "--depth", "16", "--seed", str(seed), "--store", str(path), "--terrain", terrain,
     ]  # fmt: skip
     result = CliRunner().invoke(main, args, catch_exceptions=False)
     assert result.exit_code == 0, result.output

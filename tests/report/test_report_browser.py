@@ -2,9 +2,10 @@
 shows every picture, loads nothing from outside the file, and draws a page worth looking at.
 
 The report is written by ``rgc report`` in a fresh process (MuJoCo reads ``MUJOCO_GL`` once,
-at import) from a real search, with small pictures and one short time-lapse so the test stays
-lean. Without Chromium the tests skip; under ``CI=true`` (where ``.ci/run`` installs Debian's
-``chromium``) its absence is a failure.
+at import) from a real two-terrain search (so it has a Pareto plot and a time-lapse per
+terrain), with small pictures and short time-lapses so the test stays lean. Without
+Chromium the tests skip; under ``CI=true`` (where ``.ci/run`` installs Debian's ``chromium``)
+its absence is a failure.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ def gl() -> str:
 def report(tmp_path_factory, gl: str) -> tuple[Path, str]:
     _require_chromium()
     folder = tmp_path_factory.mktemp("browser")
-    store = searched(folder / "run.sqlite", iterations=3, seed=1)
+    store = searched(folder / "run.sqlite", iterations=3, seed=1, terrain="flat,ridged")
     out = folder / "report.html"
     command = [
         sys.executable, "-m", "rgdsl.cli.main", "report", str(store), "-o", str(out),
@@ -85,13 +86,17 @@ def test_the_page_loads_without_console_errors(visit: PageVisit) -> None:
 
 
 def test_every_picture_is_embedded_and_decodes(visit: PageVisit) -> None:
-    # the reward curve, a still of each of the 2 top designs, and 1 time-lapse
-    assert len(visit.images) == 4
+    # the reward curve, a still of each of the 2 top designs, the best one's gait on each of
+    # the 2 terrains, and the Pareto plot
+    assert len(visit.images) == 6
     for image in visit.images:
         assert image["scheme"] == "data" and image["complete"], image
         assert image["width"] > 0 and image["height"] > 0, image
-    assert sum("Gait on flat" in i["alt"] for i in visit.images) == 1
-    assert sum(i["alt"].startswith("Start pose") for i in visit.images) == 2
+    alts = [i["alt"] for i in visit.images]
+    assert sum(a.startswith("Gait on flat") for a in alts) == 1
+    assert sum(a.startswith("Gait on ridged") for a in alts) == 1
+    assert sum(a.startswith("Start pose") for a in alts) == 2
+    assert sum(a.startswith("Each pair of terrains") for a in alts) == 1
 
 
 def test_the_page_loads_nothing_from_outside_the_file(report, visit: PageVisit) -> None:
@@ -109,7 +114,7 @@ def test_the_screenshot_shows_a_drawn_page(visit: PageVisit, tmp_path: Path) -> 
     assert np.mean(rows > 10) > 0.2  # text and pictures, not a blank or error page
 
 
-def test_the_timelapse_replays_the_gait_the_search_scored(visit: PageVisit, report) -> None:
-    (gait,) = [i["alt"] for i in visit.images if "Gait on" in i["alt"]]
-    assert "the same as stored" in gait
-    assert "re-evaluating design 1 on flat (tiny profile" in report[1]
+def test_the_timelapses_replay_the_gaits_the_search_scored(visit: PageVisit, report) -> None:
+    gaits = [i["alt"] for i in visit.images if i["alt"].startswith("Gait on")]
+    assert len(gaits) == 2 and all("the same as stored" in g for g in gaits)
+    assert "re-evaluating design 1 on ridged (tiny profile" in report[1]
