@@ -97,8 +97,9 @@ NEAR_CLIP_M = 0.01
 class RenderConfig:
     """Image size and tracking-camera placement (metres and degrees).
 
-    ``distance=None`` fits the camera to the robot (its whole start pose in frame plus a
-    margin, at least 1.2 m), so a long design is not cut off at the edge. The elevation is steep
+    ``distance=None`` fits the camera to the robot, at least 1.2 m away, so a long design is
+    not cut off at the edge: a still frames its start pose, a video every pose of its episode
+    and a time-lapse every link at every step of it (plus a margin each). The elevation is steep
     enough (-35°) that the top edge of the frame still looks down at the ground: at -20° the
     view rose above the horizon into the empty (black) background.
     """
