@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
+from rendezvous import Rendezvous
 
 from rgdsl.diag import StoreError
 from rgdsl.search import Outcome, eval_seed, get_backend, run_search
@@ -146,7 +149,9 @@ def test_resuming_with_another_batch_size_is_refused(space, new_store) -> None:
         run_search(backend, space, toy_reward, store, iterations=1, seed=0, workers=1)
 
 
-def test_parallel_workers_give_the_same_search_as_serial_batches(space, new_store) -> None:
+def test_parallel_workers_give_the_same_search_as_serial_batches(
+    space, new_store, tmp_path
+) -> None:
     serial_backend = _backend("ghs", space)
     serial = new_store(serial_backend, batch=2, name="serial.sqlite")
     from rgdsl.search.executors import SerialExecutor as _Serial
@@ -163,11 +168,15 @@ def test_parallel_workers_give_the_same_search_as_serial_batches(space, new_stor
     )
     backend = _backend("ghs", space)
     parallel = new_store(backend, batch=2, name="parallel.sqlite")
-    run_search(backend, space, toy_reward, parallel, iterations=6, seed=0, workers=2)
+    # the toy reward, but the first two evaluations wait for each other: they can only both
+    # finish promptly by running at once, in the pool's two worker processes
+    meeting = Rendezvous(str(tmp_path))
+    run_search(backend, space, meeting, parallel, iterations=6, seed=0, workers=2)
     assert _rows(parallel) == _rows(serial)
     assert [r.iteration for r in parallel.iter_evaluations()] == list(range(6))
     assert [t.iteration for t in parallel.iter_training()] == list(range(6))
-    assert len({r.worker for r in parallel.iter_evaluations()}) >= 1
+    workers = {r.worker for r in parallel.iter_evaluations()}
+    assert len(workers) == 2 and f"pid{os.getpid()}" not in workers, workers
 
 
 def test_ghs_records_one_training_row_per_iteration(space, new_store) -> None:

@@ -35,10 +35,39 @@ def test_uct_score_blends_q_max_and_amaf_max_with_rave_beta(space: ToySpace) -> 
     node = TreeNode(visit_count=4)
     node.action_visits[1], node.action_maxes[1] = 2, 0.5
     node.amaf_visits[1], node.amaf_maxes[1] = 3, 0.9
-    beta = math.sqrt(10 / (3 * 4 + 10))
-    expected = (1 - beta) * 0.5 + beta * 0.9 + math.sqrt(2 * math.log(4) / 2)
-    assert search.uct_score(node, 1) == pytest.approx(expected)
+    # worked by hand, k = 10, N_s = 4, N_sa = 2, Q_max = 0.5, AMAF_max = 0.9:
+    #   beta = sqrt(10 / (3*4 + 10)) = sqrt(0.4545454545) = 0.6741998625
+    #   blend = 0.3258001375 * 0.5 + 0.6741998625 * 0.9 = 0.1629000688 + 0.6067798763
+    #         = 0.7696799450
+    #   exploration = sqrt(2 * ln 4 / 2) = sqrt(1.3862943611) = 1.1774100225
+    #   score = 0.7696799450 + 1.1774100225 = 1.9470899675
+    assert search.uct_score(node, 1) == pytest.approx(1.9470899675, abs=1e-9)
     assert search.uct_score(node, 2) == math.inf
+
+
+def test_uct_score_with_k_1_after_one_visit_is_the_plain_average_of_q_and_amaf() -> None:
+    search = MCTSSearch(ToySpace(), MCTSConfig(amaf_threshold=1.0), seed=0)
+    node = TreeNode(visit_count=1)
+    node.action_visits[3], node.action_maxes[3] = 1, 0.2
+    node.amaf_visits[3], node.amaf_maxes[3] = 1, 0.6
+    # beta = sqrt(1 / (3*1 + 1)) = 1/2; exploration = sqrt(2 * ln 1 / 1) = 0
+    # score = 0.5 * 0.2 + 0.5 * 0.6 + 0 = 0.4
+    assert search.uct_score(node, 3) == pytest.approx(0.4, abs=1e-12)
+
+
+def test_virtual_losses_count_as_visits_that_scored_nothing(space: ToySpace) -> None:
+    search = MCTSSearch(space, seed=0)
+    node = TreeNode(visit_count=4)
+    node.action_visits[1], node.action_maxes[1] = 2, 0.5
+    node.amaf_visits[1], node.amaf_maxes[1] = 3, 0.9
+    # one playout through action 1 is out: N_s = 5, N_sa + virtual = 3
+    #   beta = sqrt(10 / 25) = 0.6324555320
+    #   blend = 0.3675444680 * 0.5 + 0.6324555320 * 0.9 = 0.1837722340 + 0.5692099788
+    #         = 0.7529822128
+    #   exploration = sqrt(2 * ln 5 / 3) = sqrt(1.0729586082) = 1.0358371531
+    #   score = 1.7888193659
+    assert search.uct_score(node, 1, {1: 1}) == pytest.approx(1.7888193659, abs=1e-9)
+    assert search.uct_score(node, 2, {2: 1}) == -math.inf  # being tried already
 
 
 def test_q_is_the_maximum_not_the_mean(space: ToySpace) -> None:
@@ -80,31 +109,34 @@ def test_transpositions_share_one_node_keyed_by_the_exact_hash(space: ToySpace) 
 
 def test_node_is_blocked_after_max_tries_failed_playouts(space: ToySpace) -> None:
     search = MCTSSearch(space, MCTSConfig(max_tries=4), seed=0)
-    invalid = lambda s: Outcome(None, "always invalid")  # noqa: E731
-    for _ in range(4):
+    invalid = Outcome(None, "always invalid")
+    for _ in range(3):
         p = search.propose()
-        search.observe(p, invalid(p.state))
-    blocked = [k for k, n in search.nodes.items() if n.blocked]
-    assert blocked == ["S"] or len(blocked) == 1
+        search.observe(p, invalid)
+    assert not any(n.blocked for n in search.nodes.values())  # three failures: not yet
+    p = search.propose()
+    search.observe(p, invalid)
+    # the first iteration's leaf is the root: its fourth failed playout blocks it
+    assert [k for k, n in search.nodes.items() if n.blocked] == ["S"]
     assert search.iterations_done == 0
 
 
 def test_blocked_nodes_are_not_selected_again(space: ToySpace) -> None:
     search = MCTSSearch(space, MCTSConfig(max_tries=3), seed=0)
-    # the first expansion is the root; make every design through "aS" invalid
-    evaluate = lambda s: Outcome(None, "x") if s.graph.startswith("a") else toy_reward(s)  # noqa: E731
+    # every design whose string starts with b is invalid: the root's playouts all begin with
+    # rule 0 (a S) and succeed, so the root is not blocked, but the leaf "bS" (rule 2), once
+    # expanded, fails all its playouts and is blocked
+    evaluate = lambda s: Outcome(None, "x") if s.graph.startswith("b") else toy_reward(s)  # noqa: E731
     for _ in range(40):
         p = search.propose()
-        if p is None:
-            break
         search.observe(p, evaluate(p.state))
     blocked = {k for k, n in search.nodes.items() if n.blocked}
-    assert blocked
-    later = [search.propose() for _ in range(1)]
-    for p in later:
-        assert p is None or not any(
-            p.info["_keys"][i] in blocked for i in range(len(p.info["_keys"]))
-        )
+    assert "bS" in blocked and "S" not in blocked
+    for _ in range(30):
+        p = search.propose()
+        assert p is not None
+        assert not blocked & set(p.info["_keys"]), p.info["_keys"]
+        search.observe(p, evaluate(p.state))
 
 
 def test_a_root_that_can_never_succeed_exhausts_the_search() -> None:

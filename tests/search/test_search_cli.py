@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -29,6 +30,15 @@ def stub_evaluator(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def _run(*args: str) -> object:
     return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def assert_simulated_or_refused(r) -> None:
+    """A stored evaluation is either a simulated reward (standing still scores 4.0; results
+    above 10 are refused as the original does) with no reason, or no reward and the reason."""
+    if r.valid:
+        assert 0.0 < r.reward < 10.0 and r.reason == "", (r.reward, r.reason)
+    else:
+        assert r.reward is None and r.reason.strip(), r.reason
 
 
 @pytest.mark.parametrize("command", ["search", "results", "best", "plot"])
@@ -264,7 +274,8 @@ def test_end_to_end_search_with_the_real_evaluator(tmp_path: Path) -> None:
         assert s.meta.evaluator_config["profile"] == "tiny"
     assert sum(r.valid for r in rows) == 2
     assert all(r.wall_time > 0 and r.worker.startswith("pid") for r in rows)
-    assert all(r.valid or "collides" in r.reason or r.reason for r in rows)
+    for r in rows:  # a simulated reward and no reason, or no reward and the reason
+        assert_simulated_or_refused(r)
 
 
 def test_a_ghs_search_on_the_quick_profile_scores_real_designs(tmp_path: Path) -> None:
@@ -279,9 +290,10 @@ def test_a_ghs_search_on_the_quick_profile_scores_real_designs(tmp_path: Path) -
         rows = list(s.iter_evaluations())
         assert s.meta.evaluator_config["mppi"]["first_samples"] == 128  # the quick profile
         assert len(list(s.iter_training())) == 2
-    assert len(rows) == 2
-    for r in rows:  # a simulated reward (upright and still is 4.0), or a stated reason
-        assert (r.valid and 0.0 < r.reward < 10.0 and r.wall_time > 0.1) or r.reason
+    assert len(rows) == 2 and any(r.valid for r in rows)
+    for r in rows:
+        assert_simulated_or_refused(r)
+        assert r.wall_time > 0.1  # MPPI on MuJoCo, not a stand-in
 
 
 @pytest.mark.slow
@@ -305,7 +317,15 @@ def test_end_to_end_search_of_every_backend_with_two_workers(tmp_path: Path, alg
     assert result.exit_code == 0, result.output
     with Store.open(store) as s:
         rows = list(s.iter_evaluations())
-    assert len({r.worker for r in rows}) >= 1 and any(r.valid for r in rows)
+        assert s.meta.batch == 2
+    assert any(r.valid for r in rows)
+    # -j 2 ran the designs in a pool of (at most) two worker processes, not in this one;
+    # that the pool runs two at once is shown without timing in test_driver.py (Rendezvous)
+    workers = {r.worker for r in rows}
+    assert 1 <= len(workers) <= 2 and f"pid{os.getpid()}" not in workers, workers
+    assert all(w.startswith("pid") for w in workers), workers
+    for r in rows:
+        assert_simulated_or_refused(r)
 
 
 def test_import_an_original_log_against_the_original_grammar(
