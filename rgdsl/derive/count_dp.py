@@ -144,34 +144,19 @@ def _add_into(acc: Poly, p: Poly) -> None:
 
 
 def _edge_relabel(rule: Rule) -> str | None:
-    """The edge symbol ``rule`` relabels to a terminal joint, or None if it is not such a rule."""
-    if len(rule.lhs_nodes) != 2 or len(rule.lhs_edges) != 1 or len(rule.rhs_nodes) != 2:
+    """The edge symbol ``rule`` refines to a terminal joint, or None if it is not such a rule."""
+    ref = rule.refinement
+    if ref is None or not isinstance(ref[1], EdgeLabel) or not ref[1].is_terminal:
         return None
-    pe = rule.lhs_edges[0]
-    if pe.symbol is None or pe.name is not None or pe.source == pe.target:
-        return None
-    if any(p.symbol is not None for p in rule.lhs_nodes):
-        return None
-    if any(r.lhs_index is None or r.label is not None or r.overrides for r in rule.rhs_nodes):
-        return None
-    if len(rule.rhs_edges) != 1:
-        return None
-    re_ = rule.rhs_edges[0]
-    src = rule.rhs_nodes[re_.source].lhs_index
-    dst = rule.rhs_nodes[re_.target].lhs_index
-    if re_.label is None or not re_.label.is_terminal or (src, dst) != (pe.source, pe.target):
-        return None
-    return pe.symbol
+    return ref[0]
 
 
 def _node_relabel(rule: Rule) -> str | None:
     """The node symbol ``rule`` turns into a terminal link in place, or None."""
-    if len(rule.lhs_nodes) != 1 or rule.lhs_edges or len(rule.rhs_nodes) != 1 or rule.rhs_edges:
+    ref = rule.refinement
+    if ref is None or not isinstance(ref[1], NodeLabel) or not ref[1].is_terminal:
         return None
-    p, r = rule.lhs_nodes[0], rule.rhs_nodes[0]
-    if p.symbol is None or r.lhs_index != 0 or r.label is None or not r.label.is_terminal:
-        return None
-    return p.symbol
+    return ref[0]
 
 
 @dataclass

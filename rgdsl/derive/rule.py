@@ -186,6 +186,52 @@ class Rule:
         """RHS indices of nodes the rule creates, in RHS order."""
         return tuple(i for i, n in enumerate(self.rhs_nodes) if n.lhs_index is None)
 
+    @property
+    def refinement(self) -> tuple[str, NodeLabel | EdgeLabel] | None:
+        """``(symbol, target)`` when the rule is exactly the one-line refinement
+        ``rule r: symbol => target`` (what the ``.rg`` compiler expands it to), else ``None``.
+
+        A node refinement retypes one required node in place; an edge refinement replaces one
+        required edge between two unrestricted nodes by one unmirrored edge the same way
+        round. The printer writes such rules back as one line, and the design counter treats
+        one with a terminal target as a free choice of labels.
+        """
+        if (
+            len(self.lhs_nodes) == 1
+            and not self.lhs_edges
+            and self.lhs_nodes[0].symbol is not None
+            and len(self.rhs_nodes) == 1
+            and not self.rhs_edges
+        ):
+            node = self.rhs_nodes[0]
+            if node.lhs_index == 0 and node.label is not None and not node.overrides:
+                return self.lhs_nodes[0].symbol, node.label
+            return None
+        if (
+            len(self.lhs_nodes) != 2
+            or any(n.symbol is not None for n in self.lhs_nodes)
+            or len(self.lhs_edges) != 1
+            or len(self.rhs_nodes) != 2
+            or len(self.rhs_edges) != 1
+        ):
+            return None
+        before, after = self.lhs_edges[0], self.rhs_edges[0]
+        kept_in_place = all(
+            n.lhs_index == i and n.label is None and not n.overrides
+            for i, n in enumerate(self.rhs_nodes)
+        )
+        if (
+            kept_in_place
+            and (before.source, before.target, before.name) == (0, 1, None)
+            and before.symbol is not None
+            and (after.source, after.target, after.name) == (0, 1, None)
+            and after.label is not None
+            and after.label.symbol is not None
+            and not after.label.mirror
+        ):
+            return before.symbol, after.label
+        return None
+
     def rhs_index_of(self, lhs_index: int) -> int:
         """RHS index of a kept LHS node."""
         for i, n in enumerate(self.rhs_nodes):

@@ -231,7 +231,7 @@ class _Printer:
     def _name_types(self) -> None:
         for rule in self.g.rules:
             short = rule.name[5:] if rule.name.startswith("make_") else rule.name
-            refinement = _refinement(rule) is not None
+            refinement = rule.refinement is not None
             links = {n.label.link for n in rule.rhs_nodes if n.label and n.label.link}
             # created nodes sharing one type (limb_mount_l, limb_mount_r) share a name too
             created: dict[_TypeKey, list[str]] = {}
@@ -341,7 +341,7 @@ class _Printer:
 
     def rule(self, rule: Rule) -> list[str]:
         _check_ident(rule.name, "rule name")
-        ref = _refinement(rule)
+        ref = rule.refinement
         if ref is not None:
             source, label = ref
             target = (
@@ -447,43 +447,6 @@ def _is_mirror_pair(a: RhsEdge, b: RhsEdge) -> bool:
         and a.label.symbol is not None
         and (a.label.symbol, a.label.joint) == (b.label.symbol, b.label.joint)
     )
-
-
-def _refinement(rule: Rule) -> tuple[str, NodeLabel | EdgeLabel] | None:
-    """``(source symbol, target label)`` if ``rule`` is exactly a one-line refinement."""
-    if (
-        len(rule.lhs_nodes) == 1
-        and not rule.lhs_edges
-        and rule.lhs_nodes[0].symbol is not None
-        and len(rule.rhs_nodes) == 1
-        and not rule.rhs_edges
-    ):
-        node = rule.rhs_nodes[0]
-        if node.lhs_index == 0 and node.label is not None and not node.overrides:
-            return rule.lhs_nodes[0].symbol, node.label
-    if (
-        len(rule.lhs_nodes) == 2
-        and all(n.symbol is None for n in rule.lhs_nodes)
-        and len(rule.lhs_edges) == 1
-        and len(rule.rhs_nodes) == 2
-        and len(rule.rhs_edges) == 1
-    ):
-        le, re_ = rule.lhs_edges[0], rule.rhs_edges[0]
-        kept_ok = all(
-            n.lhs_index == i and n.label is None and not n.overrides
-            for i, n in enumerate(rule.rhs_nodes)
-        )
-        if (
-            kept_ok
-            and (le.source, le.target, le.name) == (0, 1, None)
-            and le.symbol is not None
-            and (re_.source, re_.target, re_.name) == (0, 1, None)
-            and re_.label is not None
-            and re_.label.symbol is not None
-            and not re_.label.mirror
-        ):
-            return le.symbol, re_.label
-    return None
 
 
 def _local_names(rule: Rule) -> tuple[list[str], list[str]]:
