@@ -28,14 +28,41 @@ __all__ = ["best", "safe_name"]
     default=None,
     help="Write the designs as design files into this folder.",
 )
-def best(store_path: Path, top: int, output: Path | None) -> None:
+@click.option(
+    "--combine",
+    default=None,
+    metavar="mean|min|weighted:W1,W2,...",
+    help="Rank by this combination of each design's stored per-terrain results instead "
+    "(nothing is simulated).",
+)
+@click.option(
+    "--terrains",
+    default=None,
+    help="With --combine: the terrains to combine (default: all the store has results for).",
+)
+def best(
+    store_path: Path, top: int, output: Path | None, combine: str | None, terrains: str | None
+) -> None:
     """List the top designs of STORE (and write them with -o DIR)."""
-    from rgdsl.app.ranking import best_designs, design_file_name, write_design
+    from rgdsl.app.ranking import best_designs, design_file_name, rank, write_design
     from rgdsl.store import Store
 
+    if combine is None and terrains is not None:
+        from rgdsl.diag import ConfigError
+
+        raise ConfigError("--terrains chooses what --combine combines; give --combine too.")
+    scored = None
     with Store.open(store_path) as store:
         meta = store.meta
-        ranked = best_designs(store, top)
+        if combine is None:
+            ranked = best_designs(store, top)
+        else:
+            from rgdsl.app.multi_terrain import combined_records
+            from rgdsl.search.objectives import parse_terrains
+
+            names = parse_terrains(terrains, option="--terrains") if terrains else None
+            scored = combined_records(store, combine, names)
+            ranked = rank(scored.records, top)
     if not ranked:
         click.echo(f"{store_path}: no valid design yet")
         return
@@ -47,12 +74,21 @@ def best(store_path: Path, top: int, output: Path | None) -> None:
 
         grammar = grammar_of(meta, where=str(store_path))
         check_output_dir(output, "-o")
-    click.echo(f"{'rank':>4}  {'reward':>8}  {'iter':>5}  {'steps':>5}  design")
+    terrain_cols = scored.terrains if scored is not None else ()
+    if scored is not None:
+        click.echo(f"ranked by {scored.combine} of {', '.join(terrain_cols)}")
+    heads = "".join(f"  {t[:10]:>10}" for t in terrain_cols)
+    click.echo(f"{'rank':>4}  {'reward':>8}{heads}  {'iter':>5}  {'steps':>5}  design")
     for place in ranked:
         r = place.record
+        cells = "".join(
+            f"  {scored.parts[(r.eval_index, t)]:>10.4f}"  # type: ignore[union-attr]
+            for t in terrain_cols
+        )
         click.echo(
-            f"{place.rank:>4}  {r.reward:>8.4f}  {r.iteration:>5}  {len(r.rule_indices):>5}  "
-            f"{safe_name(r.design_hash)}  {','.join(map(str, r.rule_indices))}"
+            f"{place.rank:>4}  {r.reward:>8.4f}{cells}  {r.iteration:>5}  "
+            f"{len(r.rule_indices):>5}  {safe_name(r.design_hash)}  "
+            f"{','.join(map(str, r.rule_indices))}"
         )
         if grammar is not None:
             from rgdsl.cli.paths import atomic_output

@@ -199,9 +199,9 @@ def _search(
 
 
 def _report(path: Path, names: tuple[str, ...] | None, output: Path | None, thumbs: int) -> None:
-    from rgdsl.cli.cmd_best import safe_name
     from rgdsl.cli.paths import atomic_output
 
+    from rgdsl.app.ranking import safe_name
     from rgdsl.pareto.table import front_numbers, terrain_table
     from rgdsl.store import Store
 

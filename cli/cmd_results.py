@@ -3,6 +3,7 @@
 Forms::
 
     rgc results run.sqlite                 # summary: counts, best rewards, timings
+    rgc results run.sqlite --combine min   # ... and the best under another combination
     rgc results run.sqlite --csv [-o F]    # the original's columns, then ours
     rgc results import mcts_*.csv --grammar standard -o run.sqlite
 
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -37,6 +38,18 @@ if TYPE_CHECKING:
 @click.option("--grammar", default=None, help="Import: the grammar the logs were searched in.")
 @click.option("--terrain", default="flat", show_default=True, help="Import: their terrain.")
 @click.option("--algo", default="mcts", show_default=True, help="Import: their algorithm.")
+@click.option(
+    "--combine",
+    default=None,
+    metavar="mean|min|weighted:W1,W2,...",
+    help="Summary: also score every evaluation by this combination of its terrains' stored "
+    "results (nothing is simulated).",
+)
+@click.option(
+    "--terrains",
+    default=None,
+    help="With --combine: the terrains to combine (default: all the store has results for).",
+)
 def results(
     args: tuple[str, ...],
     as_csv: bool,
@@ -44,6 +57,8 @@ def results(
     grammar: str | None,
     terrain: str,
     algo: str,
+    combine: str | None,
+    terrains: str | None,
 ) -> None:
     """Summarise or export a results store, or `import` original CSV logs into a new one."""
     if args[0] == "import":
@@ -71,7 +86,48 @@ def results(
                     n = export_csv(store, handle)
                 click.echo(f"wrote {n} evaluations to {output}", err=True)
             return
+        if combine is None and terrains is not None:
+            raise ConfigError("--terrains chooses what --combine combines; give --combine too.")
+        scored = _rescored(store, combine, terrains) if combine is not None else None
         _summary(store)
+        if scored is not None:
+            _combined(scored)
+
+
+def _rescored(store: Store, combine: str, terrains: str | None) -> Any:
+    """The store's evaluations under ``combine`` (checked before anything is printed)."""
+    from rgdsl.app.multi_terrain import combined_records
+    from rgdsl.search.objectives import parse_terrains
+
+    names = parse_terrains(terrains, option="--terrains") if terrains is not None else None
+    return combined_records(store, combine, names)
+
+
+def _combined(scored: Any) -> None:
+    from rgdsl.app.ranking import rank
+
+    valid = sum(r.reward is not None for r in scored.records)
+    top = rank(scored.records, 1)
+    label = f"{scored.combine} of {', '.join(scored.terrains)}"
+    click.echo(f"combined    {label}: {valid} of {len(scored.records)} evaluations valid")
+    if top:
+        r = top[0].record
+        parts = ", ".join(f"{t} {scored.parts[(r.eval_index, t)]:.4f}" for t in scored.terrains)
+        click.echo(f"best        {r.reward:.4f} at iteration {r.iteration} ({parts})")
+
+
+def _terrain_lines(store: Store) -> None:
+    """One line per terrain the store has results for, when it has several."""
+    evaluators = store.evaluators()
+    if len(evaluators) < 2:
+        return
+    counts: dict[str, list[float | None]] = {t: [] for t, _, _ in evaluators}
+    for r in store.iter_terrain_results():
+        counts[r.terrain].append(r.reward)
+    for terrain, rewards in counts.items():
+        good = [x for x in rewards if x is not None]
+        best = f", best {max(good):.4f}" if good else ""
+        click.echo(f"terrain     {terrain}: {len(rewards)} results ({len(good)} valid){best}")
 
 
 def _summary(store: Store) -> None:
@@ -85,6 +141,11 @@ def _summary(store: Store) -> None:
         f"grammar {meta.grammar_name!r} ({meta.grammar_hash[:12]})"
     )
     click.echo(f"evaluations {len(rows)} ({len(valid)} valid) over {iterations} iterations")
+    if meta.combine is not None:
+        click.echo(
+            f"scored by   {meta.combine} of {', '.join(t for t, _ in meta.terrain_evaluators())}"
+        )
+    _terrain_lines(store)
     if valid:
         best = max(valid, key=lambda r: r.reward)
         click.echo(

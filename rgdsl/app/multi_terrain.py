@@ -28,6 +28,8 @@ from rgdsl.diag import ConfigError, StoreError
 __all__ = [
     "ExtendProgress",
     "ExtendSummary",
+    "Rescored",
+    "combined_records",
     "extend_store",
     "search_evaluator",
     "store_settings",
@@ -257,3 +259,33 @@ def _evaluate(sim: SimEvaluator, state: Any, seed: int) -> tuple[float | None, s
     start = time.perf_counter()
     out = sim(state, seed)
     return out.reward, out.reason, time.perf_counter() - start, f"pid{os.getpid()}"
+
+
+@dataclass(frozen=True)
+class Rescored:
+    """A store's evaluations under another combination: ``records`` carry the combined
+    ``reward`` and ``reason``; ``parts[(eval_index, terrain)]`` is each terrain's reward."""
+
+    terrains: tuple[str, ...]
+    combine: str
+    records: list[Any]
+    parts: dict[tuple[int, str], float | None]
+
+
+def combined_records(store: Any, combine: str, terrains: Sequence[str] | None = None) -> Rescored:
+    """``store``'s evaluations re-scored by ``combine`` over ``terrains`` (default: every
+    terrain the store has results for, the search's own first), from the stored per-terrain
+    results, without simulating (see :func:`rgdsl.search.objectives.rescore`); the ranking of
+    :mod:`rgdsl.app.ranking` applies to the records unchanged."""
+    from dataclasses import replace
+
+    from rgdsl.search.objectives import Combination, rescore
+
+    names = tuple(terrains) if terrains is not None else tuple(t for t, _, _ in store.evaluators())
+    combination = Combination.parse(combine, names)
+    records, parts = [], {}
+    for rec, outcome in rescore(store, combination):
+        records.append(replace(rec, reward=outcome.reward, reason=outcome.reason))
+        for part in outcome.parts:
+            parts[(rec.eval_index, part.terrain)] = part.reward
+    return Rescored(names, combination.spec, records, parts)

@@ -222,3 +222,57 @@ def test_the_pareto_plot_renders_the_front_designs_real(tmp_path: Path) -> None:
     assert "Pareto front on flat + ridged:" in done.stdout
     image = iio.imread(tmp_path / "pareto.png")
     assert image.shape[0] > 300 and image.std() > 10
+
+
+def _two_terrain_search(rgc, path: Path) -> None:
+    result = rgc("search", "standard", "--terrain", "flat,ridged", "-n", "8", *TINY,
+                 "--store", path)  # fmt: skip
+    assert result.exit_code == 0, result.output
+
+
+def _expected_best(path: Path, combine) -> tuple[str, float]:
+    """The best design under ``combine(flat, ridged)``, from the stored rows by hand."""
+    parts = _parts(path)
+    with Store.open(path) as store:
+        rows = list(store.iter_evaluations())
+    scored = [
+        (combine(parts[r.eval_index]["flat"], parts[r.eval_index]["ridged"]), -r.eval_index, r)
+        for r in rows
+        if None not in parts[r.eval_index].values()
+    ]
+    value, _, rec = max(scored)
+    return rec.design_hash[:12], value
+
+
+def test_best_ranks_a_finished_search_by_another_combination(rgc, tmp_path: Path) -> None:
+    path = tmp_path / "run.sqlite"
+    _two_terrain_search(rgc, path)
+    design, value = _expected_best(path, lambda f, r: 0.25 * f + 0.75 * r)
+    result = rgc("best", path, "--combine", "weighted:0.25,0.75", "-k", "3", "-o", tmp_path / "d")
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == "ranked by weighted:0.25,0.75 of flat, ridged"
+    first = lines[2].split()
+    assert first[0] == "1" and float(first[1]) == pytest.approx(value, abs=1e-4)
+    assert design in lines[2]
+    assert sorted(p.name for p in (tmp_path / "d").iterdir())[0].startswith(f"best-01-{design}")
+
+
+def test_results_shows_the_best_under_another_combination(rgc, tmp_path: Path) -> None:
+    path = tmp_path / "run.sqlite"
+    _two_terrain_search(rgc, path)
+    _, value = _expected_best(path, min)
+    result = rgc("results", path, "--combine", "min")
+    assert result.exit_code == 0, result.output
+    assert "scored by   mean of flat, ridged" in result.output
+    assert "terrain     ridged: " in result.output
+    assert f"best        {value:.4f} at iteration" in result.output.split("combined")[1]
+
+
+def test_a_bad_combination_is_refused_before_anything_is_listed(rgc, tmp_path: Path) -> None:
+    path = tmp_path / "run.sqlite"
+    _two_terrain_search(rgc, path)
+    for command in ("best", "results"):
+        result = CliRunner().invoke(main, [command, str(path), "--combine", "weighted:1,2,3"])
+        assert result.exit_code == 1
+        assert result.output.startswith("error: --combine 'weighted:1,2,3': 3 weight(s) for 2")
