@@ -81,7 +81,9 @@ def test_episode_reports_shapes_steps_and_a_plausible_reward(quadruped, tiny, st
     assert r.valid and r.reason == ""
     assert r.controls.shape == (tiny.episode, quadruped.nu)
     assert r.rewards.shape == (tiny.episode * tiny.interval,)
-    assert r.sim_steps == tiny.sim_steps
+    # counted while it ran; by hand for tiny: rollouts of 4 x 16 = 64 sim steps, 8 warm-up
+    # (512) + 3 updates of 4 (768) + the episode's 3 x 16 (48) = 1,328
+    assert r.sim_steps == 1_328
     assert r.mean_reward == pytest.approx(r.rewards.mean())
     assert 3.0 < r.mean_reward < 6.0
 

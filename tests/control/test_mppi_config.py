@@ -20,12 +20,16 @@ def test_defaults_are_the_original_constants():
 
 
 def test_paper_evaluation_takes_about_two_million_sim_steps():
-    assert MPPIConfig().sim_steps == 512 * 256 + 128 * 64 * 256 + 128 * 16
+    # worked by hand: a rollout is horizon 16 control steps of interval 16 sim steps = 256;
+    # warm-up 512 rollouts = 131,072; 128 updates of 64 rollouts = 2,097,152; the episode
+    # itself 128 x 16 = 2,048; in all 131,072 + 2,097,152 + 2,048 = 2,230,272
+    assert MPPIConfig().sim_steps == 2_230_272
 
 
 def test_quick_profile_is_about_ten_times_cheaper_than_paper():
-    ratio = get_profile("paper").sim_steps / get_profile("quick").sim_steps
-    assert 8 <= ratio <= 12
+    # 128 x 256 = 32,768 warm-up; 48 x 16 x 256 = 196,608 updates; 48 x 16 = 768 episode
+    assert get_profile("quick").sim_steps == 230_144
+    assert 2_230_272 / 230_144 == pytest.approx(9.69, abs=0.01)
 
 
 def test_text_overrides_are_parsed_to_the_field_type():

@@ -13,6 +13,8 @@ import pytest
 from click.testing import CliRunner
 from rgdsl.cli.main import main
 
+from rgdsl.lang import load_grammar
+
 
 def run(*args: str):
     return CliRunner().invoke(main, list(args), catch_exceptions=False)
@@ -156,7 +158,15 @@ def test_export_can_write_a_provenance_map(frozen_lake_design: Path, tmp_path: P
     assert result.exit_code == 0
     mapping = json.loads(out.read_text())
     assert mapping["geom0"]["type_name"] == "body_segment" and mapping["geom0"]["link"] == 0
-    assert all(mapping[f"motor{k}"]["rule"] for k in range(1, 14) if f"motor{k}" in mapping)
+    # one motor per hinge: the FrozenLake design's 10 degrees of freedom, links 1 and 5-13
+    # (links 0, 2-4 are the front segment, its limb mounts and a rigidly fixed segment)
+    motors = sorted((k for k in mapping if k.startswith("motor")), key=lambda k: int(k[5:]))
+    assert motors == [f"motor{k}" for k in (1, *range(5, 14))]
+    rules = {r.name for r in load_grammar("standard").rules}
+    for name in motors:
+        assert mapping[name]["link"] == int(name[5:]) and mapping[name]["rule"] in rules
+    # the hinge between the first two segments came from the second segment's rule
+    assert mapping["motor1"]["rule"] == "append_body" and mapping["motor1"]["step"] == 2
 
 
 def test_render_refuses_ragged_controls_before_writing_anything(

@@ -10,10 +10,11 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "derive"))
 
+import derive_fixtures as fx
 from derive_fixtures import FROZEN_LAKE, nt, nt_edge, standard_grammar
 
 from rgdsl.derive import replay, replay_indices
-from rgdsl.derive.attrs import LinkAttrs
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.design import from_records
 from rgdsl.derive.rule import NodeLabel
 from rgdsl.diag import DeriveError
@@ -127,7 +128,21 @@ def test_builder_normalisation_agrees_with_mass_module() -> None:
 
 
 def test_design_without_body_links_keeps_densities() -> None:
-    from rgdsl.robot import normalize_mass
+    # two limb-radius links (0.025 m, not the body's 0.045 m) and no body segment at all
+    arm = LinkAttrs(length=0.1, radius=0.025, density=2.0)
+    hand = LinkAttrs(length=0.15, radius=0.025, density=5.0)
+    G = from_records(
+        [(fx.link(arm), "arm", {}), (fx.link(hand), "hand", {})],
+        [(0, 1, fx.joint(JointAttrs(type="hinge")))],
+    )
+    robot = build_robot(G)
+    assert [lk.density for lk in robot.links] == [2.0, 5.0]
+    assert [lk.mass for lk in robot.links] == pytest.approx([0.2, 0.75])  # length x density
 
-    G = design([0, 1, 2])  # partial: no 0.045 m link yet except the terminalised body
-    assert build_robot(G).links == normalize_mass(build_robot(G, normalize_mass=False).links)
+
+def test_a_single_body_segment_keeps_its_own_mass() -> None:
+    G = design([0, 1, 2])  # partial: one terminal body segment, the rest nonterminal
+    body = [lk for lk in build_robot(G).links if lk.radius == 0.045]
+    # normalised density = 0.15 m x 3 kg/m / 0.15 m = 3 kg/m, so the mass stays 0.45 kg
+    assert len(body) == 1 and body[0].density == pytest.approx(3.0)
+    assert body[0].mass == pytest.approx(0.45)
