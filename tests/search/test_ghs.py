@@ -87,13 +87,13 @@ def test_second_epsilon_draws_one_candidate_else_k(space: ToySpace) -> None:
 def test_greedy_step_scores_all_next_states_in_one_batched_pass(space: ToySpace) -> None:
     search = _ghs(space, eps_start=0.0, eps_end=0.0, eps_sample_start=1.0, eps_sample_end=1.0)
     batches: list[int] = []
-    forward = search.model.forward
+    value = search.model.value
 
     def counting(x, adj, mask=None):
         batches.append(x.shape[0])
-        return forward(x, adj, mask)
+        return value(x, adj, mask)
 
-    search.model.forward = counting
+    search.model.value = counting
     p = search.propose()
     greedy_steps = p.state.depth
     assert batches[0] == len(space.rule_names)  # every applicable rule's next state at once
@@ -157,6 +157,50 @@ def test_padding_does_not_change_a_graphs_value() -> None:
     alone = net(*pad_batch([small], torch.float64))[0]
     padded = net(*pad_batch([small, big], torch.float64))[0]
     assert alone[0].item() == pytest.approx(padded[0].item(), abs=1e-10)
+
+
+@pytest.mark.parametrize("dtype", [torch.float64, torch.float32])
+def test_the_searchs_value_path_is_the_original_network_bit_for_bit(dtype: torch.dtype) -> None:
+    """``ValueNet.value`` drops the unused DiffPool losses and shares per-level terms: the
+    values and every parameter's gradient must still be exactly those of ``forward``."""
+    torch.manual_seed(0)
+    net = ValueNet(6, max_nodes=16).to(dtype)
+    graphs = []
+    for n in (2, 5, 9):
+        x = torch.rand(n, 6, dtype=dtype)
+        adj = torch.zeros(n, n, dtype=dtype)
+        for v in range(1, n):
+            adj[v, v // 2] = adj[v // 2, v] = 1.0
+        graphs.append((x, adj))
+    batch = pad_batch(graphs, dtype)
+    results = []
+    for run in (lambda: net(*batch)[0], lambda: net.value(*batch)):
+        net.zero_grad()
+        values = run()
+        (values * torch.arange(1, 4, dtype=dtype)).sum().backward()
+        results.append((values.detach(), [p.grad.clone() for p in net.parameters()]))
+    (v1, g1), (v2, g2) = results
+    assert torch.equal(v1, v2)
+    assert all(torch.equal(a, b) for a, b in zip(g1, g2, strict=True))
+
+
+def test_learning_never_re_derives_a_proposed_designs_states(
+    space: ToySpace, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Random steps compute no GNN inputs; the proposal keeps its derivation's, so the
+    learning phase need not replay rules to rebuild them."""
+    from rgdsl.search.ghs import ghs as ghs_module
+
+    search = _ghs(space, eps_start=1.0, eps_end=1.0)
+
+    def no_replay(*_: object) -> None:
+        raise AssertionError("the learning phase re-derived a state")
+
+    for _ in range(4):
+        p = search.propose()
+        with monkeypatch.context() as patch:
+            patch.setattr(ghs_module, "replay", no_replay)
+            search.observe(p, toy_reward(p.state))
 
 
 def _prefer_unfinished(search: GHSSearch) -> None:

@@ -194,6 +194,13 @@ class GHSSearch(SearchBackend):
             self._features.popitem(last=False)
         return hit
 
+    def _keep_features(self, walk: list[DesignState]) -> None:
+        """Compute the GNN inputs of a proposal's derivation while its states are at hand:
+        its states join the training pool, and a state reached by a random step has none yet,
+        so the learning phase would re-derive it from its rules (about 30 times the cost)."""
+        for state in walk:
+            self._feature(state.key, state, state.rules)
+
     def _forward(
         self, items: list[tuple[str, DesignState | None, tuple[int, ...]]]
     ) -> torch.Tensor:
@@ -206,7 +213,7 @@ class GHSSearch(SearchBackend):
             )
         graphs = [self._feature(k, s, r) for k, s, r in items]
         x, adj, mask = pad_batch(graphs, self.dtype)
-        return self.model(x, adj, mask)[0]
+        return self.model.value(x, adj, mask)
 
     def predict(self, states: list[DesignState]) -> list[float]:
         """V(s) for each state under the current weights, in one batch (memoised per iteration)."""
@@ -317,6 +324,7 @@ class GHSSearch(SearchBackend):
         predicted = self.predict([c[-1] for c in candidates])
         best = int(np.argmax(predicted))
         chosen = candidates[best]
+        self._keep_features(chosen)
         info = {
             "epsilon": eps,
             "epsilon_sample": eps_sample,
@@ -372,6 +380,7 @@ class GHSSearch(SearchBackend):
         out = []
         for j in sorted(chosen):
             walk, predicted, n, used = chosen[j]
+            self._keep_features(walk)
             info = {
                 "epsilon": used,
                 "epsilon_sample": eps_sample,

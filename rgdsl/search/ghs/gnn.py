@@ -15,6 +15,11 @@ norm is off in the original and absent here.
 
 The clusters are ``ceil(0.25 · max_nodes)`` then ``ceil(0.25 ·`` that ``)``: 80 → 20 → 5. The
 DiffPool link and entropy losses are computed and returned but, as in the original, not trained.
+
+:meth:`ValueNet.value` is the search's path: the same values and gradients bit for bit (the
+same operations in the same order), without the two unused losses, and with each level's
+self-loops, degree normalisation and mask computed once instead of once per convolution
+(together about a third of a learning step's forward pass).
 """
 
 from __future__ import annotations
@@ -58,6 +63,61 @@ class GNN(nn.Module):
             out = F.relu(self.lin(out))
         return out
 
+    def fast(self, x: torch.Tensor, level: _Level) -> torch.Tensor:
+        """:meth:`forward` on a level whose adjacency extras are precomputed."""
+        x1 = F.relu(_sage(self.conv1, x, level))
+        x2 = F.relu(_sage(self.conv2, x1, level))
+        x3 = F.relu(_sage(self.conv3, x2, level))
+        out = torch.cat([x1, x2, x3], dim=-1)
+        if self.lin is not None:
+            out = F.relu(self.lin(out))
+        return out
+
+
+class _Level:
+    """One graph level's adjacency (with self-loops if asked), its degree normaliser
+    (``DenseSAGEConv``'s ``adj.sum(-1).clamp(min=1)``) and the float node mask.
+
+    The normaliser is shared only where the adjacency is an input: a pooled adjacency is
+    trained through, and one shared normaliser would sum its three convolutions' gradients
+    in another order than three separate ones do (a last-bit difference)."""
+
+    def __init__(self, adj: torch.Tensor, mask: torch.Tensor | None, *, add_loop: bool) -> None:
+        if add_loop:
+            adj = adj.clone()
+            idx = torch.arange(adj.shape[-1])
+            adj[:, idx, idx] = 1.0
+        self.adj = adj
+        self.degree = None if adj.requires_grad else _degree(adj)
+        b, n, _ = adj.size()
+        self.mask = None if mask is None else mask.view(b, n, 1).to(adj.dtype)
+
+
+def _degree(adj: torch.Tensor) -> torch.Tensor:
+    return adj.sum(dim=-1, keepdim=True).clamp(min=1)
+
+
+def _sage(conv: DenseSAGEConv, x: torch.Tensor, level: _Level) -> torch.Tensor:
+    """``DenseSAGEConv.forward`` (normalize=False) with the level's extras precomputed."""
+    out = torch.matmul(level.adj, x)
+    out = out / (_degree(level.adj) if level.degree is None else level.degree)
+    out = conv.lin_rel(out) + conv.lin_root(x)
+    if level.mask is not None:
+        out = out * level.mask
+    return out
+
+
+def _diff_pool(
+    x: torch.Tensor, adj: torch.Tensor, s: torch.Tensor, mask: torch.Tensor | None
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """``dense_diff_pool``'s pooled features and adjacency, without its two losses."""
+    s = torch.softmax(s, dim=-1)
+    if mask is not None:
+        x, s = x * mask, s * mask
+    out = torch.matmul(s.transpose(1, 2), x)
+    out_adj = torch.matmul(torch.matmul(s.transpose(1, 2), adj), s)
+    return out, out_adj
+
 
 class ValueNet(nn.Module):
     """V(s) for a batch of padded design graphs (module docstring)."""
@@ -89,6 +149,23 @@ class ValueNet(nn.Module):
         x = x.mean(dim=1)
         x = F.relu(self.lin1(x))
         return self.lin2(x).squeeze(-1), link1 + link2, ent1 + ent2
+
+    def value(
+        self, x: torch.Tensor, adj: torch.Tensor, mask: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """``forward(x, adj, mask)[0]``, bit for bit, at about two thirds of the cost."""
+        level = _Level(adj, mask, add_loop=True)
+        s = self.gnn1_pool.fast(x, level)
+        x = self.gnn1_embed.fast(x, level)
+        x, adj = _diff_pool(x, adj, s, level.mask)
+        level = _Level(adj, None, add_loop=False)
+        s = self.gnn2_pool.fast(x, level)
+        x = self.gnn2_embed.fast(x, level)
+        x, adj = _diff_pool(x, adj, s, None)
+        x = self.gnn3_embed.fast(x, _Level(adj, None, add_loop=False))
+        x = x.mean(dim=1)
+        x = F.relu(self.lin1(x))
+        return self.lin2(x).squeeze(-1)
 
 
 def pad_batch(
