@@ -1,13 +1,14 @@
 """Pareto front speed: 20,000 points (the paper's §9.2 run) in 2, 3 and 4 objectives.
 
-Run: ``.venv/bin/python benchmarks/bench_pareto.py [-n 20000] [--repeat 5]``. Prints, per
-shape of data, the front size and the best and median time of :func:`rgdsl.pareto.pareto_front`
-over the repeats. The shapes:
+Run: ``.venv/bin/python benchmarks/bench_pareto.py [-n 20000] [--repeat 5] [--worst]``. Prints,
+per shape of data, the front size and the best and median time of
+:func:`rgdsl.pareto.pareto_front` over the repeats. The shapes:
 
 - ``uniform``: independent rewards (a small front, the common case);
 - ``correlated``: rewards that rise together, like one design good on every terrain;
 - ``rounded``: normal rewards rounded to 0.01 (many ties and exact duplicates);
-- ``sphere``: points on the positive unit sphere, every one on the front (the worst case);
+- ``sphere``: points on the positive unit sphere, every one on the front (the worst case; in
+  four objectives it takes seconds, so it runs only with ``--worst``);
 - ``masked``: uniform with a third of the rows invalid.
 """
 
@@ -43,12 +44,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-n", type=int, default=20_000, help="points")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--worst", action="store_true", help="also 4 objectives on a sphere")
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     print(f"{args.n} points, best / median of {args.repeat} runs")
     print(f"{'objectives':>10} {'data':<11} {'front':>7} {'best ms':>9} {'median ms':>10}")
     for k in (2, 3, 4):
         for name, (points, valid) in shapes(args.n, k, rng).items():
+            if k > 3 and name == "sphere" and not args.worst:
+                continue
             times = []
             for _ in range(args.repeat):
                 start = time.perf_counter()

@@ -276,3 +276,26 @@ def test_a_bad_combination_is_refused_before_anything_is_listed(rgc, tmp_path: P
         result = CliRunner().invoke(main, [command, str(path), "--combine", "weighted:1,2,3"])
         assert result.exit_code == 1
         assert result.output.startswith("error: --combine 'weighted:1,2,3': 3 weight(s) for 2")
+
+
+def test_the_multi_terrain_evaluator_travels_to_worker_processes() -> None:
+    import pickle
+
+    from rgdsl.app.multi_terrain import search_evaluator
+
+    evaluator = search_evaluator("flat,ridged", "min", "tiny", {}, nthread=1, actuator="bullet")
+    assert pickle.loads(pickle.dumps(evaluator)) == evaluator
+
+
+@pytest.mark.slow
+def test_a_pareto_search_with_two_workers_real(tmp_path: Path) -> None:
+    path = tmp_path / "p.sqlite"
+    args = ["pareto", "standard", "--terrains", "flat,ridged", "-n", "4", "-j", "2",
+            "--profile", "tiny", "--store", str(path)]  # fmt: skip
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    with Store.open(path) as store:
+        rows = list(store.iter_evaluations())
+        parts = list(store.iter_terrain_results())
+    assert len(parts) == 2 * len(rows)
+    assert len({r.worker for r in rows if r.worker.startswith("pid")}) == 2
