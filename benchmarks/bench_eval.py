@@ -12,7 +12,8 @@ the hand-written control test robots) this prints:
   rollout call for exactly the evaluation's own rollouts (the precise overhead measure);
 - wall time with 1 and N threads and the scaling efficiency t1 / (N·tN) (target ≥ 0.8).
 
-Run: ``.venv/bin/python benchmarks/bench_eval.py [--profile quick|paper] [-j N]``.
+Run: ``.venv/bin/python benchmarks/bench_eval.py [--profile quick|paper] [-j N]
+[--actuator bullet|servo|constraint]`` (the hand-written robots keep their own actuators).
 """
 
 from __future__ import annotations
@@ -41,15 +42,21 @@ def _ints(text: str) -> list[int]:
     return [int(x) for x in text.split(",")]
 
 
-def real_models() -> list[tuple[str, mujoco.MjModel]]:
-    """Designs derived from the shipped grammar, compiled on the flat terrain."""
+def real_models(actuator: str | None = None) -> list[tuple[str, mujoco.MjModel]]:
+    """Designs derived from the shipped grammar, compiled on the flat terrain with the
+    ``actuator`` model (default: the evaluator's)."""
     from rgdsl.derive import replay, replay_indices
     from rgdsl.exec.evaluate import build_model
     from rgdsl.lang import load_grammar
 
     grammar = load_grammar("standard")
     return [
-        (label, build_model(replay(grammar, replay_indices(grammar, _ints(seq))), "flat"))
+        (
+            label,
+            build_model(
+                replay(grammar, replay_indices(grammar, _ints(seq))), "flat", actuator=actuator
+            ),
+        )
         for label, seq in DESIGNS
     ]
 
@@ -74,10 +81,15 @@ def main() -> None:
     parser.add_argument("--profile", default="quick", choices=["quick", "paper", "tiny"])
     parser.add_argument("-j", "--threads", type=int, default=2)
     parser.add_argument("--repeat", type=int, default=2, help="runs per thread count")
+    parser.add_argument(
+        "--actuator",
+        default=None,
+        help="actuator model of the grammar designs (default: the evaluator's)",
+    )
     args = parser.parse_args()
     config = get_profile(args.profile)
     models = [
-        *real_models(),
+        *real_models(args.actuator),
         ("hand-written 2 legs x 1 hinge", load_legged_robot(2, 1)),
         ("hand-written 4 legs x 2 hinges", load_legged_robot(4, 2)),
     ]

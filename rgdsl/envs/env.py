@@ -22,6 +22,7 @@ import numpy as np
 from dm_env import specs
 
 from rgdsl.envs.reward import forward_reward
+from rgdsl.mjcf import names
 
 if TYPE_CHECKING:
     from dm_control import mujoco as dm_mujoco
@@ -49,8 +50,13 @@ class RobotEnv(dm_env.Environment):
         model = physics.model
         self._root = model.name2id("link0", "body")
         self._nu = int(model.nu)
-        # Hinge qpos/qvel addresses in actuator (= DOF) order.
-        joints = model.actuator_trnid[:, 0]
+        # Hinge qpos/qvel addresses in actuator (= DOF) order. Looked up by name: the
+        # "constraint" actuator model's actuators drive dials, not the hinges (motor{i} drives
+        # hinge{i} in every model).
+        joints = [
+            model.name2id(names.hinge_of_actuator_name(model.id2name(a, "actuator")), "joint")
+            for a in range(model.nu)
+        ]
         self._qadr = np.array([model.jnt_qposadr[j] for j in joints], dtype=int)
         self._vadr = np.array([model.jnt_dofadr[j] for j in joints], dtype=int)
         self._steps = 0

@@ -7,7 +7,7 @@ it, ``m·(v* − v)`` for the DOF's effective inertia m, clipped to ±torque·dt
 therefore the same for every link, ``v' = 2.4·e + 0.5·v`` with the original's kp_b = 0.01,
 kd_b = 0.5, dt = 1/240, and the torque it costs scales with the link's inertia.
 
-Two models, picked by :attr:`ActuatorConfig.model`:
+Three models, picked by :attr:`ActuatorConfig.model`:
 
 ``"bullet"`` (default) — the discrete law itself, per DOF. MuJoCo's ``implicitfast``
     integrator takes the actuator's damping implicitly, ``v' = v + dt·(kp·e − kv·v + f) /
@@ -33,6 +33,23 @@ Two models, picked by :attr:`ActuatorConfig.model`:
     the limit long before the original's motor would, and the clipped step then applies the
     full torque to a tiny inertia; the evaluations measured in ``docs/fidelity.md`` walk
     slower with it. Velocity joints: ``τ = kv·(s·u − q̇)``.
+
+``"constraint"`` — the law as a constraint row, solved together with the contacts as
+    Bullet's motor row is. The actuator drives a *dial*: a contact-free hinge on its own world
+    body with an armature (:data:`DIAL_INERTIA`) far above any robot DOF's, integrated with
+    explicit gains ``kv = kd_b·I/dt``, ``kp = kp_b·I/dt²`` (the model uses semi-implicit
+    Euler), so the dial follows ``ṙ' = (1 − kd_b)·ṙ + kp_b·(u − r)/dt`` exactly, unloaded. A
+    joint equality ``q = r`` with direct stiffness kp_b/dt² and damping kd_b/dt and impedance
+    :data:`MOTOR_IMPEDANCE` adds the dial's acceleration to the hinge's and corrects the
+    difference with the same law; by linearity the hinge then follows ``q̇' = (1 − kd_b)·q̇ +
+    kp_b·(u − q)/dt`` whatever the dial's state, and a contact load no longer deflects it (the
+    1 − d leak aside). Velocity joints: damping only, target velocity as above. The dial's
+    force limit ``torque·I/m`` clips its step where the original clips the unloaded joint's
+    impulse. **What it does not reproduce: the torque limit under load.** An equality row's
+    force is unbounded; MuJoCo's only bounded rows (dof and tendon friction loss, contact
+    friction) are velocity-level, and coupling one to a dial gives a slip clutch that
+    remembers every slip as a permanent offset, where Bullet's clipped row recomputes its
+    target from the joint's actual position (measured in ``docs/fidelity.md``).
 """
 
 from __future__ import annotations
@@ -46,13 +63,30 @@ from rgdsl.robot.model import Link
 __all__ = [
     "ACTUATOR_MODELS",
     "ActuatorConfig",
+    "ConstraintMotor",
     "bullet_gains",
+    "constraint_motor",
     "servo_gains",
 ]
 
-ActuatorModel = Literal["bullet", "servo"]
+ActuatorModel = Literal["bullet", "servo", "constraint", "clutch"]
 #: the actuator models :class:`ActuatorConfig` accepts, default first
-ACTUATOR_MODELS: tuple[str, ...] = ("bullet", "servo")
+ACTUATOR_MODELS: tuple[str, ...] = ("bullet", "servo", "constraint", "clutch")
+
+#: ``"constraint"``: the dial's rotational inertia (armature, kg·m²). It only has to dwarf
+#: the effective inertia of every robot DOF (at most ~1e-2 kg·m²), so that the equality's
+#: reaction (at most the joint's load) barely moves the dial.
+DIAL_INERTIA: float = 1.0
+#: ``"constraint"``: impedance of the motor equality (MuJoCo's solimp d, flat). The fraction
+#: 1 − d of every load on the joint leaks past the constraint, as a spring would.
+MOTOR_IMPEDANCE: float = 0.9999
+#: ``"constraint"``: let the motor equality yield near the torque limit (see YIELD_SHAPE).
+MOTOR_YIELD: bool = True
+#: ``"constraint"``: (reach, d_width, midpoint, power) of the equality's impedance curve in
+#: units of x = error·m·kp_b/(dt²·torque). MuJoCo's static holding force of a row is
+#: m·k·error·d²/(1 − d); these values keep it within 0.72-1.5x the torque limit for
+#: x in [0.003, 3] (chosen offline against that target, not against any reward).
+YIELD_SHAPE: tuple[float, float, float, float] = (2.0, 0.5, 0.0001, 3.0)
 
 
 @dataclass(frozen=True)
@@ -63,7 +97,8 @@ class ActuatorConfig:
     ----------
     model:
         ``"bullet"`` (the original's discrete motor law, per-DOF gains from the effective
-        inertia) or ``"servo"`` (one fixed-gain servo for every joint).
+        inertia), ``"servo"`` (one fixed-gain servo for every joint) or ``"constraint"`` (the
+        law as a joint equality to a dial, solved with the contacts).
     kv:
         ``"servo"`` only: velocity stiffness in N·m·s/rad.
     kp:
@@ -104,8 +139,9 @@ class ActuatorConfig:
 
     @classmethod
     def of(cls, value: object = None) -> ActuatorConfig:
-        """A config from itself, a model name (``"bullet"``, ``"servo"``: that model's
-        defaults), a mapping of fields (as results record it) or ``None`` (the default)."""
+        """A config from itself, a model name (``"bullet"``, ``"servo"``, ``"constraint"``:
+        that model's defaults), a mapping of fields (as results record it) or ``None`` (the
+        default)."""
         from rgdsl.diag import ConfigError
 
         if value is None:
@@ -160,3 +196,79 @@ def bullet_gains(
     if link.joint_control == "velocity":
         return (kp_b + kd_b) * config.velocity_scale * inertia / (keep * timestep), kv
     return kp_b / keep * inertia / timestep**2, kv
+
+
+@dataclass(frozen=True)
+class ConstraintMotor:
+    """What the ``"constraint"`` model emits for one motor (see :func:`constraint_motor`)."""
+
+    dial_armature: float
+    dial_mass: float
+    gain: float
+    kv: float
+    dial_force: float
+    solref: tuple[float, float]
+    solimp: tuple[float, float, float, float, float]
+    clutch_torque: float
+    clutch_solref: tuple[float, float]
+    clutch_solimp: tuple[float, float, float, float, float]
+
+
+def constraint_motor(
+    link: Link, inertia: float, config: ActuatorConfig, timestep: float
+) -> ConstraintMotor:
+    """The dial and motor equality reproducing the original's motor on a DOF of ``inertia``.
+
+    The dial follows the discrete law unloaded, integrated explicitly (the model uses MuJoCo's
+    semi-implicit Euler, so the constraint solver and the integrator see the same dial
+    acceleration): ``kv = kd_b·I/dt``, ``kp = kp_b·I/dt²`` give ``ṙ' = (1 − kd_b)·ṙ +
+    kp_b·(u − r)/dt`` exactly. Its force limit ``torque·I/inertia`` clips the dial's step where
+    the original clips the joint's unloaded impulse. The equality ``q = r`` with direct
+    stiffness kp_b/dt² and damping kd_b/dt (velocity mode: damping only) then gives the joint
+    ``q̇' = (1 − kd_b)·q̇ + kp_b·(u − q)/dt`` whatever the dial's state, solved together with
+    the contacts.
+    """
+    from rgdsl.diag import MjcfCompileError
+
+    kp_b, kd_b = link.joint_kp, link.joint_kd
+    if not 0.0 <= kd_b < 1.0 or kp_b < 0.0:
+        raise MjcfCompileError(
+            f"link {link.index} (design node {link.node}, symbol {link.symbol!r}): motor gains "
+            f"kp={kp_b}, kd={kd_b} cannot be reproduced by the 'constraint' actuator model, "
+            f"which needs 0 <= kd < 1 and kp >= 0; change the joint's kd or use "
+            f"ActuatorConfig(model='servo')."
+        )
+    dial_mass = 1e-6
+    dial = DIAL_INERTIA + dial_mass
+    kv = kd_b * dial / timestep
+    if link.joint_control == "velocity":
+        gain = (kp_b + kd_b) * config.velocity_scale * dial / timestep
+        stiffness = 0.0
+    else:
+        gain = kp_b * dial / timestep**2
+        stiffness = kp_b / timestep**2
+    torque = config.torque if config.torque is not None else link.joint_torque
+    d0 = MOTOR_IMPEDANCE
+    if MOTOR_YIELD and stiffness > 0.0:
+        # Impedance falling with the error, so the static holding torque levels off near
+        # the torque limit (x = error·inertia·stiffness/torque, see YIELD_SHAPE).
+        reach, dw, mid, power = YIELD_SHAPE
+        width = reach * torque / (inertia * stiffness)
+        solimp = (d0, dw, width, mid, power)
+    else:
+        dw = d0
+        solimp = (d0, d0, 0.001, 0.5, 2.0)
+    # MuJoCo's direct solref is scaled by d_width: at zero error the law is exact.
+    scale = dw / d0
+    return ConstraintMotor(
+        dial_armature=DIAL_INERTIA,
+        dial_mass=dial_mass,
+        gain=gain,
+        kv=kv,
+        dial_force=torque * dial / inertia,
+        solref=(-stiffness * scale**2, -kd_b / timestep * scale),
+        solimp=solimp,
+        clutch_torque=torque,
+        clutch_solref=(-1.0, -1.0 / timestep),
+        clutch_solimp=(d0, d0, 0.001, 0.5, 2.0),
+    )

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Literal
 
 from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
-from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, servo_gains
+from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, constraint_motor, servo_gains
 from rgdsl.mjcf.constants import (
     CONDIM,
     CONE,
@@ -102,6 +102,8 @@ def emit(
     spec.body(names.body_name(0)).pos = position
     if config.model == "bullet":
         _set_bullet_gains(spec, robot, model, config)
+    elif config.model in ("constraint", "clutch"):
+        _add_constraint_motors(spec, robot, model, config)
     if terrain is not None:
         _add_terrain(spec, robot, terrain)
     return spec, model, data
@@ -311,6 +313,61 @@ def _set_bullet_gains(
             actuator.biasprm[:3] = (0.0, 0.0, -kv)
         else:
             actuator.biasprm[:3] = (0.0, -gain, -kv)
+
+
+def _add_constraint_motors(
+    spec: mujoco.MjSpec, robot: Robot, model: mujoco.MjModel, config: ActuatorConfig
+) -> None:
+    """The ``"constraint"`` actuator model: a dial per motor and a joint equality to it.
+
+    Each motor's actuator drives a contact-free *dial* (a hinge on its own world body whose
+    armature dwarfs the robot's links), which follows the original's motor law unloaded; a
+    joint equality ``hinge = dial`` with the law's stiffness and damping, solved with the
+    contacts, makes the hinge follow (see :mod:`rgdsl.mjcf.actuators`).
+    """
+    import mujoco
+
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    for link in robot.dof_links:
+        joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.hinge_name(link.index))
+        inertia = 1.0 / float(model.dof_invweight0[model.jnt_dofadr[joint]])
+        motor = constraint_motor(link, inertia, config, TIMESTEP)
+        dial = spec.worldbody.add_body(name=names.dial_body_name(link.index))
+        dial.explicitinertial = True
+        dial.mass = motor.dial_mass
+        dial.inertia = (motor.dial_mass,) * 3
+        dial.add_joint(
+            name=names.dial_name(link.index),
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=(0.0, 0.0, 1.0),
+            armature=motor.dial_armature,
+            limited=mujoco.mjtLimited.mjLIMITED_FALSE,
+        )
+        actuator = spec.actuator(names.actuator_name(link.index))
+        actuator.target = names.dial_name(link.index)
+        actuator.gainprm[0] = motor.gain
+        if link.joint_control == "velocity":
+            actuator.biasprm[:3] = (0.0, 0.0, -motor.kv)
+        else:
+            actuator.biasprm[:3] = (0.0, -motor.gain, -motor.kv)
+        actuator.forcerange = (-motor.dial_force, motor.dial_force)
+        if config.model == "clutch":
+            clutch = spec.add_tendon(name=names.motor_equality_name(link.index))
+            clutch.wrap_joint(names.hinge_name(link.index), 1.0)
+            clutch.wrap_joint(names.dial_name(link.index), -1.0)
+            clutch.frictionloss = motor.clutch_torque
+            clutch.solref_friction = motor.clutch_solref
+            clutch.solimp_friction = motor.clutch_solimp
+            continue
+        equality = spec.add_equality(
+            name=names.motor_equality_name(link.index),
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            name1=names.hinge_name(link.index),
+            name2=names.dial_name(link.index),
+        )
+        equality.data[:5] = (0.0, 1.0, 0.0, 0.0, 0.0)
+        equality.solref = motor.solref
+        equality.solimp = motor.solimp
 
 
 def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:

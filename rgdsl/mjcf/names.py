@@ -28,9 +28,13 @@ __all__ = [
     "LinkOrigin",
     "actuator_name",
     "body_name",
+    "dial_body_name",
+    "dial_name",
     "geom_name",
     "hinge_name",
+    "hinge_of_actuator_name",
     "link_of_geom_name",
+    "motor_equality_name",
     "provenance",
     "rigid_groups",
     "terrain_geom_name",
@@ -57,6 +61,24 @@ def hinge_name(link: int) -> str:
 
 def actuator_name(link: int) -> str:
     return f"motor{link}"
+
+
+def hinge_of_actuator_name(name: str) -> str:
+    """The hinge actuator ``name`` moves (``motor7`` → ``hinge7``), whatever it drives."""
+    return hinge_name(int(name[len("motor") :]))
+
+
+def dial_body_name(link: int) -> str:
+    """The ``"constraint"`` actuator model's dial body for hinge ``link`` (no geoms)."""
+    return f"dial{link}"
+
+
+def dial_name(link: int) -> str:
+    return f"dialhinge{link}"
+
+
+def motor_equality_name(link: int) -> str:
+    return f"motoreq{link}"
 
 
 def terrain_geom_name(name: str) -> str:
