@@ -49,5 +49,9 @@ def test_the_listed_help_is_the_command_s_own(name: str) -> None:
 def test_every_command_has_help(name: str) -> None:
     result = CliRunner().invoke(main, [name, "--help"])
     assert result.exit_code == 0, result.output
-    assert result.output.startswith(f"Usage: main {name}") or f"{name}" in result.output
-    assert "Options:" in result.output
+    assert result.output.startswith(f"Usage: main {name} [OPTIONS]"), result.output
+    command = main.get_command(click.Context(main), name)
+    described = " ".join((command.help or "").split("\n\n")[0].split())
+    shown = " ".join(result.output.split())  # click rewraps the text to the terminal
+    assert described and described in shown  # its own description, not another's
+    assert "Options:" in result.output and "-h, --help" in result.output
