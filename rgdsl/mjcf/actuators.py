@@ -7,7 +7,7 @@ it, ``m·(v* − v)`` for the DOF's effective inertia m, clipped to ±torque·dt
 therefore the same for every link, ``v' = 2.4·e + 0.5·v`` with the original's kp_b = 0.01,
 kd_b = 0.5, dt = 1/240, and the torque it costs scales with the link's inertia.
 
-Three models, picked by :attr:`ActuatorConfig.model`:
+Four models, picked by :attr:`ActuatorConfig.model`:
 
 ``"bullet"`` (default) — the discrete law itself, per DOF. MuJoCo's ``implicitfast``
     integrator takes the actuator's damping implicitly, ``v' = v + dt·(kp·e − kv·v + f) /
@@ -46,10 +46,20 @@ Three models, picked by :attr:`ActuatorConfig.model`:
     1 − d leak aside). Velocity joints: damping only, target velocity as above. The dial's
     force limit ``torque·I/m`` clips its step where the original clips the unloaded joint's
     impulse. **What it does not reproduce: the torque limit under load.** An equality row's
-    force is unbounded; MuJoCo's only bounded rows (dof and tendon friction loss, contact
-    friction) are velocity-level, and coupling one to a dial gives a slip clutch that
-    remembers every slip as a permanent offset, where Bullet's clipped row recomputes its
-    target from the joint's actual position (measured in ``docs/fidelity.md``).
+    force is unbounded, so a stalled or impacted joint pushes with far more than its torque
+    (measured in ``docs/fidelity.md``).
+
+``"clutch"`` — the same dial, coupled to the hinge by a fixed tendon ``q − r`` whose
+    friction loss (the joint's torque, velocity damping 1/dt) locks the hinge's velocity to
+    the dial's: MuJoCo's friction rows are bounded exactly, as Bullet's clipped impulse is, so
+    the torque limit holds under load. The price: a friction row is velocity-level (MuJoCo has
+    no bounded row with a position term), so every slip stays as an offset between hinge and
+    dial that nothing undoes, where Bullet's row recomputes its target from the joint's actual
+    position. Unsaturated it follows the law exactly, like ``"constraint"``.
+
+Why not both: Bullet's motor row is bounded *and* position-level. In MuJoCo a bounded row
+(friction loss) has no position term, and any coupling that lets position enter through a
+second body stores the slip in that body's position; an unbounded equality cannot be clipped.
 """
 
 from __future__ import annotations
@@ -80,13 +90,6 @@ DIAL_INERTIA: float = 1.0
 #: ``"constraint"``: impedance of the motor equality (MuJoCo's solimp d, flat). The fraction
 #: 1 − d of every load on the joint leaks past the constraint, as a spring would.
 MOTOR_IMPEDANCE: float = 0.9999
-#: ``"constraint"``: let the motor equality yield near the torque limit (see YIELD_SHAPE).
-MOTOR_YIELD: bool = True
-#: ``"constraint"``: (reach, d_width, midpoint, power) of the equality's impedance curve in
-#: units of x = error·m·kp_b/(dt²·torque). MuJoCo's static holding force of a row is
-#: m·k·error·d²/(1 − d); these values keep it within 0.72-1.5x the torque limit for
-#: x in [0.003, 3] (chosen offline against that target, not against any reward).
-YIELD_SHAPE: tuple[float, float, float, float] = (2.0, 0.5, 0.0001, 3.0)
 
 
 @dataclass(frozen=True)
@@ -97,8 +100,9 @@ class ActuatorConfig:
     ----------
     model:
         ``"bullet"`` (the original's discrete motor law, per-DOF gains from the effective
-        inertia), ``"servo"`` (one fixed-gain servo for every joint) or ``"constraint"`` (the
-        law as a joint equality to a dial, solved with the contacts).
+        inertia), ``"servo"`` (one fixed-gain servo for every joint), ``"constraint"`` (the
+        law as a joint equality to a dial, solved with the contacts) or ``"clutch"`` (the
+        dial coupled by a bounded friction row).
     kv:
         ``"servo"`` only: velocity stiffness in N·m·s/rad.
     kp:
@@ -139,8 +143,8 @@ class ActuatorConfig:
 
     @classmethod
     def of(cls, value: object = None) -> ActuatorConfig:
-        """A config from itself, a model name (``"bullet"``, ``"servo"``, ``"constraint"``:
-        that model's defaults), a mapping of fields (as results record it) or ``None`` (the
+        """A config from itself, a model name (one of :data:`ACTUATOR_MODELS`: that model's
+        defaults), a mapping of fields (as results record it) or ``None`` (the
         default)."""
         from rgdsl.diag import ConfigError
 
@@ -248,27 +252,19 @@ def constraint_motor(
         gain = kp_b * dial / timestep**2
         stiffness = kp_b / timestep**2
     torque = config.torque if config.torque is not None else link.joint_torque
-    d0 = MOTOR_IMPEDANCE
-    if MOTOR_YIELD and stiffness > 0.0:
-        # Impedance falling with the error, so the static holding torque levels off near
-        # the torque limit (x = error·inertia·stiffness/torque, see YIELD_SHAPE).
-        reach, dw, mid, power = YIELD_SHAPE
-        width = reach * torque / (inertia * stiffness)
-        solimp = (d0, dw, width, mid, power)
-    else:
-        dw = d0
-        solimp = (d0, d0, 0.001, 0.5, 2.0)
-    # MuJoCo's direct solref is scaled by d_width: at zero error the law is exact.
-    scale = dw / d0
+    # Flat impedance d: MuJoCo's direct solref then gives the row exactly this stiffness and
+    # damping (its acceleration is d·aref + (1 − d)·the unconstrained one).
+    d = MOTOR_IMPEDANCE
     return ConstraintMotor(
         dial_armature=DIAL_INERTIA,
         dial_mass=dial_mass,
         gain=gain,
         kv=kv,
         dial_force=torque * dial / inertia,
-        solref=(-stiffness * scale**2, -kd_b / timestep * scale),
-        solimp=solimp,
+        solref=(-stiffness, -kd_b / timestep),
+        solimp=(d, d, 0.001, 0.5, 2.0),
         clutch_torque=torque,
+        # Friction rows have no stiffness; damping 1/dt locks the velocities within the step.
         clutch_solref=(-1.0, -1.0 / timestep),
-        clutch_solimp=(d0, d0, 0.001, 0.5, 2.0),
+        clutch_solimp=(d, d, 0.001, 0.5, 2.0),
     )
