@@ -51,10 +51,12 @@ WORKERS = click.IntRange(1, 1024)
 #: store's identity), declared once for ``rgc eval`` and ``rgc search``.
 actuator_option = click.option(
     "--actuator",
-    type=click.Choice(["bullet", "servo"]),
+    type=click.Choice(["bullet", "servo", "constraint", "clutch"]),
     default="bullet",
     show_default=True,
-    help="Joint motors: bullet (the original's motor law) or servo (fixed-gain servo).",
+    help="Joint motors: bullet (the original's motor law), servo (fixed-gain servo), "
+    "constraint or clutch (the law as a constraint solved with the contacts; "
+    "docs/fidelity.md).",
 )
 
 
