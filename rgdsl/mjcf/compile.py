@@ -16,6 +16,7 @@ from rgdsl.mjcf import names
 from rgdsl.mjcf.actuators import ActuatorConfig
 from rgdsl.mjcf.constants import SELF_PENETRATION_TOLERANCE
 from rgdsl.mjcf.emit import Placement, emit
+from rgdsl.mjcf.placement import refusal
 from rgdsl.robot.model import Robot
 
 if TYPE_CHECKING:
@@ -51,10 +52,7 @@ def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
     try:
         return spec.compile()
     except ValueError as err:
-        raise MjcfCompileError(
-            f"MuJoCo rejected the emitted model: {err}. This is a bug in rgdsl's MJCF "
-            f"emission unless the robot has degenerate links; please report it."
-        ) from err
+        raise MjcfCompileError(refusal(err)) from err
 
 
 def check_self_collision(

@@ -20,7 +20,26 @@ from rgdsl.mjcf import names
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["robot_aabb", "start_position"]
+__all__ = ["refusal", "robot_aabb", "start_position"]
+
+
+def refusal(err: ValueError) -> str:
+    """MuJoCo's refusal of a model as one paragraph that says what to change.
+
+    MuJoCo's compiler message spans lines (``Error: ...`` then ``Element name 'hinge1', id
+    1``); the emitted names are rgdsl's (``hinge<N>``, ``motor<N>``, ``geom<N>`` belong to link
+    N), so the paragraph says how to map them back. The language's checks keep every value
+    it knows MuJoCo refuses out of grammars, so what reaches here is an attribute they miss,
+    a hand-edited design or grammar object, or a bug.
+    """
+    lines = [line.strip() for line in str(err).splitlines() if line.strip()]
+    detail = "; ".join(lines).removeprefix("Error: ").rstrip(".")
+    return (
+        f"MuJoCo refuses to build this design's model ({detail}). The names are rgdsl's: "
+        f"hinge<N>, motor<N> and geom<N> are link N's joint, motor and shape (`rgc inspect "
+        f"DESIGN` lists the links). Change that attribute in the grammar or the design file; "
+        f"if every attribute is valid, please report it as an rgdsl bug."
+    )
 
 
 def robot_aabb(
@@ -67,7 +86,7 @@ def start_position(
     try:
         model = spec.compile()
     except ValueError as err:
-        raise MjcfCompileError(f"MuJoCo rejected the robot model: {err}") from err
+        raise MjcfCompileError(refusal(err)) from err
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     lower, upper = robot_aabb(model, data, tight=placement == "tight")
