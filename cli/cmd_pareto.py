@@ -36,16 +36,11 @@ from rgdsl.diag import ConfigError
 
 __all__ = ["pareto"]
 
-_SQLITE_MAGIC = b"SQLite format 3\x00"
-
-
 def _is_store(arg: str) -> bool:
+    """A store is any existing file that is not a grammar source (``.rg``, ``.dot``), so a
+    damaged store is reported as one rather than as a grammar that does not compile."""
     path = Path(arg)
-    try:
-        with path.open("rb") as handle:
-            return handle.read(16) == _SQLITE_MAGIC
-    except OSError:
-        return False
+    return path.is_file() and path.suffix.lower() not in (".rg", ".dot")
 
 
 @click.command("pareto")

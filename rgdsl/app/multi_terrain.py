@@ -282,6 +282,11 @@ def combined_records(store: Any, combine: str, terrains: Sequence[str] | None = 
     from rgdsl.search.objectives import Combination, rescore
 
     names = tuple(terrains) if terrains is not None else tuple(t for t, _, _ in store.evaluators())
+    if not names:
+        raise StoreError(
+            f"{store.path}: the store lists no terrain results (its evaluators table is empty), "
+            f"so there is nothing to combine. Restore the file from a copy."
+        )
     combination = Combination.parse(combine, names)
     records, parts = [], {}
     for rec, outcome in rescore(store, combination):

@@ -408,9 +408,11 @@ class Store:
             if isinstance(key, str)
         }
         try:
-            return SearchMeta.from_rows(rows)
+            meta = SearchMeta.from_rows(rows)
+            meta.terrain_evaluators()  # a multi-terrain config must list its terrains properly
         except ValueError as err:
             raise self._damaged_meta(str(err)) from None
+        return meta
 
     def _damaged_meta(self, problem: str) -> StoreError:
         return StoreError(

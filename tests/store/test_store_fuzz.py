@@ -44,6 +44,13 @@ COLUMNS = [
         ).split()
     ),
     *(("checkpoints", c) for c in ("next_index", "iterations_done", "backend", "state")),
+    *(("evaluators", c) for c in ("key", "terrain", "identity")),
+    *(
+        ("terrain_results", c)
+        for c in (
+            "design_hash evaluator eval_seed reward reason eval_index wall_time worker finished_at"
+        ).split()
+    ),
 ]
 
 #: text that is almost what a column holds, or hostile
@@ -90,7 +97,9 @@ COLUMN_EDITS = st.lists(
         st.tuples(st.just("set"), st.sampled_from(COLUMNS), st.integers(0, 40), VALUES),
         st.tuples(
             st.just("delete"),
-            st.sampled_from(["meta", "evaluations", "checkpoints"]),
+            st.sampled_from(
+                ["meta", "evaluations", "checkpoints", "evaluators", "terrain_results"]
+            ),
             st.integers(0, 40),
             st.none(),
         ),
@@ -153,6 +162,9 @@ def _read_with_the_api(path: Path) -> None:
         store.count_evaluations()
         for rec in store.iter_evaluations(start=2):
             store.find_cached(rec.design_hash, rec.eval_seed)
+        for _, key, _ in store.evaluators():
+            list(store.iter_terrain_results())
+            store.find_terrain_result("h", key, 0)
 
 
 def _check_every_reader(path: Path, work: Path, search_args: tuple[str, ...]) -> None:
@@ -165,6 +177,8 @@ def _check_every_reader(path: Path, work: Path, search_args: tuple[str, ...]) ->
         ("results", str(path), "--csv"),
         ("best", str(path)),
         ("best", str(path), "-o", str(work / "designs")),
+        ("best", str(path), "--combine", "mean"),
+        ("pareto", str(path)),
         (*search_args, "--store", str(path)),  # last: it may repair or extend the store
     ]
     for args in commands:
