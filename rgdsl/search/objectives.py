@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -240,18 +240,3 @@ def rescore(store: Store, combination: Combination) -> list[tuple[EvaluationReco
                 )
         out.append((rec, combination.outcome(parts)))
     return out
-
-
-def best_by_design(
-    scored: Iterable[tuple[EvaluationRecord, Outcome]],
-) -> list[tuple[EvaluationRecord, Outcome]]:
-    """One entry per design, its best valid outcome (a design evaluated several times counts
-    once, with its maximum, as the paper's V̂), best first (ties: the earlier evaluation)."""
-    best: dict[str, tuple[EvaluationRecord, Outcome]] = {}
-    for rec, outcome in scored:
-        if outcome.reward is None:
-            continue
-        seen = best.get(rec.design_hash)
-        if seen is None or outcome.reward > seen[1].reward:  # type: ignore[operator]
-            best[rec.design_hash] = (rec, outcome)
-    return sorted(best.values(), key=lambda item: (-item[1].reward, item[0].eval_index))  # type: ignore[operator]

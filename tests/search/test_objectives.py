@@ -16,7 +16,7 @@ from toy_terrains import meta, multi
 from rgdsl.diag import ConfigError, StoreError
 from rgdsl.search import Outcome, TerrainOutcome, get_backend, run_search
 from rgdsl.search.executors import SerialExecutor
-from rgdsl.search.objectives import Combination, best_by_design, parse_terrains, rescore
+from rgdsl.search.objectives import Combination, parse_terrains, rescore
 from rgdsl.search.toy import ToySpace
 from rgdsl.store import Store
 
@@ -200,19 +200,6 @@ def test_rescoring_with_a_terrain_the_store_lacks_names_eval_store(tmp_path: Pat
     path, _ = _search(tmp_path, "random")
     with Store.open(path) as store, pytest.raises(StoreError, match="rgc eval-store"):
         rescore(store, Combination.parse("mean", ("flat", "wall")))
-
-
-def test_best_by_design_counts_each_design_once_with_its_best() -> None:
-    from rgdsl.store import EvaluationRecord
-
-    def rec(i: int, design: str) -> EvaluationRecord:
-        return EvaluationRecord(i, i, design, (), (), None, "", 0)
-
-    scored = [(rec(0, "a"), Outcome(1.0)), (rec(1, "b"), Outcome(3.0)), (rec(2, "a"), Outcome(5.0))]
-    assert [(r.design_hash, o.reward) for r, o in best_by_design(scored)] == [
-        ("a", 5.0),
-        ("b", 3.0),
-    ]
 
 
 def test_resuming_with_another_combination_is_refused(tmp_path: Path) -> None:
