@@ -9,7 +9,7 @@
 #      and end with one sentence: its speed in m/s and its reward.
 #
 # Why this set-up, and how often it ends with a walker over seeds: docs/search.md, "The main
-# job". Settings (environment): SEED (0), ITERATIONS (24), FINALISTS (3), OUT (out),
+# job". Settings (environment): SEED (0), ITERATIONS (24), FINALISTS (2), OUT (out),
 # PROFILE (quick) and FINAL_PROFILE (paper), INSTALL=0 to use an existing .venv as it is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +23,7 @@ rgc=.venv/bin/rgc
 mkdir -p "$out"
 "$rgc" search legged --terrain flat --algo random -n "${ITERATIONS:-24}" -j 2 --profile "${PROFILE:-quick}" \
   --seed "$seed" --store "$out/run.sqlite"
-"$rgc" best "$out/run.sqlite" -k "${FINALISTS:-3}" -o "$out/best"
+"$rgc" best "$out/run.sqlite" -k "${FINALISTS:-2}" -o "$out/best"
 "$rgc" plot "$out/run.sqlite" -o "$out/curve.png"
 # The finalists once more, with the paper's evaluator; the fastest of them is the result.
 mkdir -p "$out/finalists"

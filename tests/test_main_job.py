@@ -21,14 +21,17 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 SCRIPT = REPO / "scripts" / "main-job.sh"
 
-#: a stand-in for `rgc`: every call is logged; `best` writes three finalists; `eval` prints
-#: the real command's reward and speed lines, read from $FAKE_EVALS (name=reward,speed)
+#: a stand-in for `rgc`: every call is logged; `best -k K` writes K (at most 3) finalists;
+#: `eval` prints the real command's reward and speed lines, from $FAKE_EVALS (name=reward,speed)
 FAKE_RGC = r"""#!/usr/bin/env bash
 echo "$*" >> "$FAKE_LOG"
 case "$1" in
   best)
-    out=${@: -1}; mkdir -p "$out"
-    for name in best-01-aaa best-02-bbb best-03-ccc; do echo '{}' > "$out/$name.json"; done ;;
+    out=${@: -1}; mkdir -p "$out"; k=$4
+    for name in best-01-aaa best-02-bbb best-03-ccc; do echo '{}' > "$out/$name.json"; done
+    [ "$k" -lt 3 ] && rm "$out/best-03-ccc.json"
+    [ "$k" -lt 2 ] && rm "$out/best-02-bbb.json"
+    true ;;
   eval)
     name=$(basename "$2" .json)
     for arg in "$@"; do [ "${prev:-}" = -o ] && echo '{}' > "$arg"; prev=$arg; done
@@ -73,6 +76,7 @@ def _run(tmp_path: Path, evals: str, **env: str) -> tuple[subprocess.CompletedPr
 
 
 THREE = "best-01-aaa=4.3012,+0.150 best-02-bbb=4.8433,+0.421 best-03-ccc=invalid"
+"""Three finalists: the second is the fastest, the third self-collides."""
 
 
 def test_the_screen_is_a_random_search_of_the_legged_grammar_on_the_quick_profile(
@@ -87,15 +91,11 @@ def test_the_screen_is_a_random_search_of_the_legged_grammar_on_the_quick_profil
     assert search[search.index("--seed") + 1] == "0"
 
 
-def test_every_finalist_is_re_evaluated_with_the_paper_profile(tmp_path: Path) -> None:
+def test_the_two_best_of_the_screen_are_re_evaluated_with_the_paper_profile(tmp_path: Path) -> None:
     done, calls = _run(tmp_path, THREE)
     assert done.returncode == 0, done.stderr
     evals = [c.split() for c in calls if c.startswith("eval ")]
-    assert [Path(e[1]).name for e in evals] == [
-        "best-01-aaa.json",
-        "best-02-bbb.json",
-        "best-03-ccc.json",
-    ]
+    assert [Path(e[1]).name for e in evals] == ["best-01-aaa.json", "best-02-bbb.json"]
     assert all(e[e.index("--profile") + 1] == "paper" for e in evals)
 
 
@@ -138,15 +138,14 @@ def test_with_no_valid_finalist_the_job_fails_and_says_where_to_look(tmp_path: P
 
 def test_seed_iterations_finalists_and_profiles_are_settings(tmp_path: Path) -> None:
     settings = {"SEED": "7", "ITERATIONS": "40", "PROFILE": "tiny", "FINAL_PROFILE": "quick"}
-    done, calls = _run(tmp_path, THREE, FINALISTS="2", OUT="elsewhere", **settings)
+    done, calls = _run(tmp_path, THREE, FINALISTS="3", OUT="elsewhere", **settings)
     assert done.returncode == 0, done.stderr
     search = next(c.split() for c in calls if c.startswith("search "))
     assert search[search.index("--seed") + 1] == "7"
     assert search[search.index("-n") + 1] == "40"
     assert search[search.index("--profile") + 1] == "tiny"
     assert search[search.index("--store") + 1] == "elsewhere/run.sqlite"
-    best = next(c.split() for c in calls if c.startswith("best "))
-    assert best[best.index("-k") + 1] == "2"
+    assert sum(c.startswith("eval ") for c in calls) == 3
     assert "with the quick profile" in done.stdout.strip().splitlines()[-1]
 
 
