@@ -13,7 +13,8 @@ copied here from that file (they are measurements of the original, not of rgdsl)
 also go to ``--json`` for docs/fidelity.md.
 
 Run: ``.venv/bin/python benchmarks/bench_fidelity.py [--profile paper] [--seeds 0,1,2]
-[--actuator bullet,servo] [-j 2] [--json out.json]``; ``--passive-only`` skips the MPPI runs.
+[--actuator bullet,servo,constraint,clutch] [-j 2] [--json out.json]``; ``--passive-only``
+skips the MPPI runs.
 """
 
 from __future__ import annotations
@@ -115,7 +116,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="paper", choices=["paper", "quick", "tiny"])
     parser.add_argument("--seeds", default="0,1,2")
-    parser.add_argument("--actuator", default="bullet", help="comma-separated models")
+    parser.add_argument(
+        "--actuator",
+        default="bullet",
+        help="comma-separated models (bullet, servo, constraint, clutch)",
+    )
     parser.add_argument("-j", "--jobs", type=int, default=2, help="evaluations in parallel")
     parser.add_argument("--json", default=None, help="write every number here")
     parser.add_argument("--passive-only", action="store_true")
@@ -127,7 +132,8 @@ def main() -> None:
 
     print("passive: root (x, h) in m, 1000 steps at zero targets on flat ground")
     print(
-        f"{'design':18} {'actuator':8} {'start':>16} {'settled':>16} {'original':>16} {'|d| mm':>7}"
+        f"{'design':18} {'actuator':10} {'start':>16} {'settled':>16} {'original':>16} "
+        f"{'|d| mm':>7}"
     )
     for ref in REFERENCES:
         for act in actuators:
@@ -139,7 +145,7 @@ def main() -> None:
                  "original_start": list(ref.start), "error_mm": dist.tolist()}
             )  # fmt: skip
             print(
-                f"{ref.name:18} {act:8} {start[0]:7.4f},{start[1]:7.4f}  "
+                f"{ref.name:18} {act:10} {start[0]:7.4f},{start[1]:7.4f}  "
                 f"{end[0]:7.4f},{end[1]:7.4f}  {ref.settled[0]:7.4f},{ref.settled[1]:7.4f} "
                 f"{dist.max():7.1f}"
             )
@@ -158,7 +164,7 @@ def main() -> None:
                 name = REFERENCES[row[0]].name
                 print(f"  {name} {row[1]} seed {row[2]}: {row[3]} ({row[4]:.0f} s)", flush=True)
         print(f"\nrewards: {args.profile} profile, seeds {args.seeds}, on each design's terrain")
-        print(f"{'design':18} {'terrain':12} {'actuator':8} {'mean':>6} {'min-max':>13} "
+        print(f"{'design':18} {'terrain':12} {'actuator':10} {'mean':>6} {'min-max':>13} "
               f"{'original':>8} {'dev':>7}")  # fmt: skip
         for i, ref in enumerate(REFERENCES):
             for act in actuators:
@@ -177,7 +183,7 @@ def main() -> None:
                 )  # fmt: skip
                 span = f"{min(valid):.3f}-{max(valid):.3f}" if valid else "invalid"
                 print(
-                    f"{ref.name:18} {ref.terrain:12} {act:8} {mean:6.3f} {span:>13} "
+                    f"{ref.name:18} {ref.terrain:12} {act:10} {mean:6.3f} {span:>13} "
                     f"{ref.reward:8.3f} {dev:+6.1f}%"
                 )
     out["wall_seconds"] = time.perf_counter() - t0
