@@ -12,6 +12,8 @@ minimal derivation length). Two methods:
   (:func:`rgdsl.derive.count.count_designs`), the reference; practical to ~10–12 steps. It is
   the only method for ``--first-match``.
 
+The policy (which method, the fallback, the cross-checks) is :mod:`rgdsl.app.counting`.
+
 ``--enumerate`` also walks every derivation one by one (the naive reference, exponential: small
 N only), lists the designs and checks that all methods agree.
 """
@@ -22,8 +24,6 @@ import time
 
 import click
 from rgdsl.cli.options import MAX_STEPS_LIMIT, STEPS
-
-from rgdsl.diag import ConfigError, DeriveError
 
 __all__ = ["count"]
 
@@ -85,90 +85,55 @@ def count(
     max_memory: int,
 ) -> None:
     """Count the distinct complete designs GRAMMAR derives in at most --max-steps steps."""
+    from rgdsl.app.counting import count as count_designs
+    from rgdsl.app.counting import naive_check
     from rgdsl.app.grammars import load_grammar_arg
-    from rgdsl.derive.count import count_designs
-    from rgdsl.derive.count_dp import NotDecomposableError, count_designs_dp
 
-    if first_match and method == "dp":
-        raise ConfigError(
-            "--method dp counts the grammar's language (all matches); --first-match needs "
-            "--method states"
-        )
     g = load_grammar_arg(grammar)
-    mode = "first" if first_match else "all"
     scope = "first match only" if first_match else "all matches"
-    dp = None
-    if not first_match and method != "states":
-        try:
-            dp = count_designs_dp(g, max_steps, verify_steps=verify_steps)
-        except NotDecomposableError as exc:
-            click.echo(f"note: {exc}; counting with the state search instead", err=True)
-    if dp is not None:
-        click.echo(
-            f"{dp.count} distinct complete designs of {g.name!r} within {max_steps} steps ({scope})"
-        )
-        click.echo(f"by minimal steps: {_fmt(dp.by_steps)}")
-        click.echo(f"by links: {_fmt(dp.by_links)}")
-        checked = _cross_check_note(dp.verified_up_to, dp.by_steps)
-        click.echo(f"generating polynomials over {dp.hole_types} hole types; {checked}")
-        if not enumerate_:
-            return
-
     started = time.monotonic()
 
     def progress(depth: int, states: int) -> None:  # a long count says that it is moving
         if time.monotonic() - started > 2.0:
             click.echo(f"step {depth}/{max_steps}: {states} distinct states", err=True)
 
-    result = count_designs(
+    def note(reason: str) -> None:
+        click.echo(f"note: {reason}; counting with the state search instead", err=True)
+
+    report = count_designs(
         g,
         max_steps,
-        mode=mode,
-        keep_derivations=enumerate_,
+        method=method,  # type: ignore[arg-type]
+        first_match=first_match,
+        enumerate=enumerate_,
+        verify_steps=verify_steps,
         max_states=max_states,
         max_memory=max_memory * 2**20,
         progress=progress,
+        note=note,
     )
-    if dp is None:
-        click.echo(
-            f"{result.count} distinct complete designs of {g.name!r} within {max_steps} "
-            f"steps ({scope})"
-        )
-        click.echo(f"by minimal steps: {_fmt(result.by_steps)}")
-    click.echo(f"{result.states} distinct states explored")
-    if dp is not None and dp.by_steps != result.by_steps:
-        raise DeriveError(
-            f"count mismatch: generating polynomials give {_fmt(dp.by_steps)} designs by "
-            f"minimal steps, the state search {_fmt(result.by_steps)}; this is a bug in rgdsl, "
-            "please report it"
-        )
+    click.echo(
+        f"{report.count} distinct complete designs of {g.name!r} within {max_steps} steps ({scope})"
+    )
+    click.echo(f"by minimal steps: {_fmt(report.by_steps)}")
+    if report.dp is not None:
+        click.echo(f"by links: {_fmt(report.dp.by_links)}")
+        checked = _cross_check_note(report.dp.verified_up_to, report.dp.by_steps)
+        click.echo(f"generating polynomials over {report.dp.hole_types} hole types; {checked}")
+    if report.states is None:
+        return
+    click.echo(f"{report.states.states} distinct states explored")
     if not enumerate_:
         return
-    _enumerate(g, max_steps, mode, result)
-
-
-def _enumerate(g: object, max_steps: int, mode: str, result: object) -> None:
-    """List the designs of ``result`` and check them against the naive derivation walk."""
-    from rgdsl.derive.count import iter_derivations
-    from rgdsl.derive.design import is_complete
-    from rgdsl.derive.hashing import canonical_hash
-
-    naive: set[str] = set()
-    walked = 0
-    for _, G in iter_derivations(g, max_steps, mode=mode):  # type: ignore[arg-type]
-        walked += 1
-        if is_complete(G):
-            naive.add(canonical_hash(G))
-    designs = result.designs  # type: ignore[attr-defined]
+    naive = naive_check(g, report)
+    designs = report.states.designs
     for h, steps in sorted(designs.items(), key=lambda kv: (len(kv[1] or ()), kv[0])):
         rules = " ".join(s.rule + ("" if s.match == 0 else f"@{s.match}") for s in steps or ())
         click.echo(f"{h[:16]}  {len(steps or ())} steps: {rules}")
-    click.echo(f"naive enumeration: {walked} derivations, {len(naive)} distinct complete designs")
-    if naive != set(designs):
-        raise DeriveError(
-            f"count mismatch: the state search found {len(designs)} designs, naive "
-            f"enumeration {len(naive)}; this is a bug in rgdsl, please report it"
-        )
+    click.echo(
+        f"naive enumeration: {naive.walked} derivations, {naive.designs} distinct complete "
+        f"designs (told apart by isomorphism)"
+    )
     click.echo("cross-check: OK")
 
 
