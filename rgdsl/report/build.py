@@ -108,9 +108,16 @@ def _rewards(run: RunContents) -> Section:
         f"{len(run.evaluations):,}; best {_number(best)}). A reward of 4.00 is standing still, "
         f"6.00 walking forward at about 1 m/s."
     )
-    return Section(
-        "rewards", "Reward curve", Figure(reward_curve_png(run.evaluations), caption).html()
-    )
+    per_terrain = None
+    if run.meta.combine is not None:  # a multi-terrain search: each terrain's own results too
+        keys = {key: label for label, key, _ in run.evaluators}
+        per_terrain = {label: [] for label in keys.values()}
+        for r in run.terrain_results:
+            if r.evaluator in keys and r.eval_index is not None:
+                per_terrain[keys[r.evaluator]].append((r.eval_index, r.reward))
+        caption += " Thin lines: the best reward so far on each terrain alone."
+    png = reward_curve_png(run.evaluations, per_terrain)
+    return Section("rewards", "Reward curve", Figure(png, caption).html())
 
 
 def _terrains(run: RunContents) -> Section:

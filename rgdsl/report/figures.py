@@ -7,7 +7,7 @@ manager), so building a report in a program that also plots leaves its figures a
 from __future__ import annotations
 
 import io
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from rgdsl.store import EvaluationRecord, TrainingRecord
 
@@ -44,11 +44,26 @@ def _png(fig) -> bytes:
     return buffer.getvalue()
 
 
-def reward_curve_png(records: Sequence[EvaluationRecord]) -> bytes:
+def reward_curve_png(
+    records: Sequence[EvaluationRecord],
+    per_terrain: Mapping[str, Sequence[tuple[int, float | None]]] | None = None,
+) -> bytes:
     """Every valid reward by evaluation (dots), the best so far (a step line) and where
-    invalid designs fell (ticks along the bottom), as the paper's Figure 10 reads."""
+    invalid designs fell (ticks along the bottom), as the paper's Figure 10 reads.
+
+    ``per_terrain`` (a multi-terrain search: terrain → ``(eval_index, reward)`` of its own
+    results) adds each terrain's best so far as a thin line beside the combined score's.
+    """
     fig = _figure(7.0, 3.6)
     ax = fig.add_subplot()
+    for terrain, points in (per_terrain or {}).items():
+        xs, ys, best = [], [], None
+        for index, reward in sorted(p for p in points if p[1] is not None):
+            best = reward if best is None else max(best, reward)
+            xs.append(index)
+            ys.append(best)
+        if xs:
+            ax.step(xs, ys, where="post", linewidth=1.0, alpha=0.8, label=f"best on {terrain}")
     valid = [r for r in records if r.reward is not None]
     ax.scatter(
         [r.eval_index for r in valid],
@@ -60,7 +75,8 @@ def reward_curve_png(records: Sequence[EvaluationRecord]) -> bytes:
     )
     xs, ys = cumulative_best(records)
     if xs:
-        ax.step(xs, ys, where="post", color="tab:red", linewidth=1.8, label="best so far")
+        label = "best combined score so far" if per_terrain else "best so far"
+        ax.step(xs, ys, where="post", color="tab:red", linewidth=1.8, label=label)
     invalid = [r.eval_index for r in records if r.reward is None]
     if invalid:
         ax.plot(

@@ -206,3 +206,12 @@ def test_a_multi_terrain_configuration_names_its_terrains_settings(tmp_path: Pat
     assert "<th>evaluator profile</th><td>tiny</td>" in page
     assert "<th>combined score</th><td>mean</td>" in page
     assert "<th>terrain</th><td>flat,ridged</td>" in page
+
+
+def test_a_multi_terrain_reward_curve_adds_each_terrains_best_so_far(tmp_path: Path) -> None:
+    from report_stores import multi_terrain
+
+    single = build_report(handmade(tmp_path / "s.sqlite", [record(0, 4.0)]), NO_PICTURES)
+    multi = build_report(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS), NO_PICTURES)
+    assert "best reward so far on each terrain alone" in multi
+    assert "on each terrain alone" not in single
