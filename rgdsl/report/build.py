@@ -98,6 +98,12 @@ def _configuration(run: RunContents) -> Section:
             f"<details><summary>{esc(name)}</summary>"
             f"<pre>{esc(json.dumps(value, indent=2, sort_keys=True))}</pre></details>"
         )
+    if meta.grammar_text:  # the grammar as searched, whatever became of its file since
+        lines = meta.grammar_text.count("\n") + 1
+        body += (
+            f"<details><summary>grammar source ({lines:,} lines, as stored)</summary>"
+            f"<pre>{esc(meta.grammar_text)}</pre></details>"
+        )
     return Section("configuration", "Configuration", body)
 
 

@@ -215,3 +215,11 @@ def test_a_multi_terrain_reward_curve_adds_each_terrains_best_so_far(tmp_path: P
     multi = build_report(multi_terrain(tmp_path / "m.sqlite", TWO_TERRAINS), NO_PICTURES)
     assert "best reward so far on each terrain alone" in multi
     assert "on each terrain alone" not in single
+
+
+def test_the_grammar_source_the_store_kept_is_on_the_page(random_store: Path) -> None:
+    import html
+
+    run = read_run(random_store)
+    page = build_report(random_store, NO_PICTURES)
+    assert run.meta.grammar_text and html.escape(run.meta.grammar_text) in page
