@@ -11,7 +11,6 @@ a result, reported with its reason; problems with the inputs are errors (exit 1)
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import click
 from rgdsl.cli.options import (
@@ -82,6 +81,7 @@ def eval_cmd(
 
     from rgdsl.app.assignments import parse_assignments
     from rgdsl.app.designs import design_arg
+    from rgdsl.app.replays import REWARD_SCALE, forward_speed_of, write_video_of
     from rgdsl.exec import evaluate
 
     overrides = parse_assignments(sets, "--set")
@@ -131,7 +131,8 @@ def eval_cmd(
         )
     if result.valid:
         click.echo(f"reward      {result.reward:.4f}  (valid)")
-        click.echo(f"speed       {_speed(graph, terrain, result):+.3f} m/s forward  ({_scale()})")
+        speed = forward_speed_of(graph, terrain, result)
+        click.echo(f"speed       {speed:+.3f} m/s forward  ({REWARD_SCALE})")
     else:
         click.echo(f"reward      invalid: {result.reason}")
     click.echo(f"terrain     {result.terrain}  profile {profile}  seed {seed}")
@@ -145,38 +146,5 @@ def eval_cmd(
         click.echo(f"wrote {output}")
     if video is not None:
         with atomic_output(video, "--video") as temp:
-            _write_video(graph, terrain, result, temp)
+            write_video_of(graph, terrain, result, temp)
         click.echo(f"wrote {video}")
-
-
-def _speed(graph: Any, terrain: str, result: Any) -> float:
-    """The root's mean forward velocity in a replay of the episode (rgdsl.exec.speed)."""
-    from rgdsl.exec.evaluate import build_model
-    from rgdsl.exec.speed import forward_speed
-
-    model = build_model(graph, terrain, actuator=result.actuator)
-    return forward_speed(model, result.controls, result.control_interval)
-
-
-def _scale() -> str:
-    return "reward 4.00 = standing still, 6.00 = walking at 1 m/s"
-
-
-def _write_video(graph: Any, terrain: str, result: Any, path: Path) -> None:
-    """Replay the applied controls from the start pose and write them as a video."""
-    from rgdsl.exec.evaluate import build_model
-    from rgdsl.mjcf.render import RenderConfig, render_rollout, write_video
-
-    if not len(result.controls):
-        raise ConfigError(f"no video: the design was not simulated ({result.reason}).")
-    model = build_model(graph, terrain, actuator=result.actuator)
-    config = RenderConfig()
-    seconds = len(result.controls) * result.control_interval * result.timestep
-    frames = render_rollout(
-        model,
-        controls=result.controls,
-        control_interval=result.control_interval,
-        seconds=seconds,
-        config=config,
-    )
-    write_video(path, frames, config.fps)
