@@ -1,23 +1,31 @@
-"""The search's own overhead: GHS's design and learning phases, float64 against float32.
+"""The search's own overhead: GHS's design and learning phases, before and after issue 14.
 
 GHS runs on the standard grammar with a *synthetic* reward (a smooth function of the
 design's links and hinges plus a fixed per-design jitter, microseconds to compute), so the
 times are the search's alone, not MuJoCo's. The ε schedule spans ``--iterations``, so the
-run goes from random walks to greedy ones as a real search does. For each dtype and seed it
+run goes from random walks to greedy ones as a real search does. For each variant and seed it
 prints:
 
 - ``design ms/cand``: design-phase time per candidate (a phase's time over its walks), the
   run's mean and its last quarter's (the greedy phase; issue 14's goal: ≤ 20 ms both);
 - ``learn s/iter``: the learning phase (``opt_iter`` Adam steps) per iteration (goal ≤ 0.5 s);
 
-and, for each seed, the two dtypes side by side: the first iteration whose proposal differs,
-the mean training loss and prediction error of each, and the best reward each found, so a
-change of dtype can be judged on its learning curve and not only on its speed.
+all in CPU seconds of this process (torch runs one thread), which a busy shared machine
+inflates less than wall time;
 
-Both dtypes run in the same process, alternating per seed, so a machine's load hits both
-alike; the load average is printed with the table. Run:
+and, for each seed, every variant beside ``float64``: the first iteration whose proposal
+differs, the mean training loss and prediction error of each, and the best reward each
+found, so a change of numerics is judged on its learning curve and not only on its speed.
 
-    nice -n 10 .venv/bin/python benchmarks/bench_ghs_overhead.py --iterations 60 --seeds 0 1 2
+Variants: ``float32`` and ``float64`` (GHS's ``dtype``), and ``before``: float64 with the
+search as it was before issue 14 (the network's full ``forward``, with its two unused
+DiffPool losses; no GNN inputs kept with a proposal; a design space that matches every rule
+again for each step), patched back in here so that before and after run in one process on
+one machine load. ``before`` and ``float64`` must
+propose the same designs (the changes are exact). The variants alternate per seed, so the
+load hits all alike; the load average is printed with the table. Run:
+
+    nice -n 10 .venv/bin/python benchmarks/bench_ghs_overhead.py --iterations 40 --seeds 0 1
 """
 
 from __future__ import annotations
@@ -32,9 +40,26 @@ from typing import Any
 
 import numpy as np
 
+from rgdsl import derive
 from rgdsl.lang import load_grammar
-from rgdsl.search import GrammarSpace, Outcome
+from rgdsl.search import DesignState, GrammarSpace, Outcome
 from rgdsl.search.ghs import GHSConfig, GHSSearch
+
+
+class BeforeSpace(GrammarSpace):
+    """The design space before issue 14: every step matched its rule again in full."""
+
+    def actions(self, state: DesignState) -> list[int]:
+        if state.depth >= self.max_depth:
+            return []
+        return sorted(derive.applicable_rules(self.grammar, state.graph))
+
+    def step(self, state: DesignState, action: int) -> DesignState:
+        rule = self.grammar.rules[action]
+        graph = derive.apply_rule(
+            state.graph, rule, derive.applicable_matches(rule, state.graph)[0]
+        )
+        return DesignState(graph, (*state.rules, action), derive.canonical_hash(graph))
 
 
 def synthetic_reward(space: GrammarSpace, state: Any) -> float:
@@ -46,17 +71,24 @@ def synthetic_reward(space: GrammarSpace, state: Any) -> float:
     return 4.0 + 2.0 * math.tanh(hinges / 8.0) - 0.02 * len(x) + 0.3 * (jitter - 0.5)
 
 
-def run(space: GrammarSpace, dtype: str, seed: int, iterations: int) -> dict[str, Any]:
+def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
+    dtype = "float64" if variant == "before" else variant
+    grammar = load_grammar("standard")
+    space = BeforeSpace(grammar) if variant == "before" else GrammarSpace(grammar)
     search = GHSSearch(space, GHSConfig(num_iterations=iterations, dtype=dtype), seed=seed)
+    if variant == "before":
+        model = search.model
+        model.value = lambda x, adj, mask=None: type(model).forward(model, x, adj, mask)[0]
+        search._keep_features = lambda walk: None
     design, learn, losses, errors, rewards, keys = [], [], [], [], [], []
     for _ in range(iterations):
-        start = time.perf_counter()
+        start = time.process_time()
         proposal = search.propose()
-        mid = time.perf_counter()
+        mid = time.process_time()
         reward = synthetic_reward(space, proposal.state)
-        learned = time.perf_counter()
+        learned = time.process_time()
         record = search.observe(proposal, Outcome(reward))
-        end = time.perf_counter()
+        end = time.process_time()
         design.append((mid - start) / proposal.info["candidates"])
         learn.append(end - learned)
         losses.append(record.loss)
@@ -79,16 +111,20 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=60)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    parser.add_argument("--dtypes", nargs="+", default=["float64", "float32"])
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        default=["before", "float64", "float32"],
+        choices=["before", "float64", "float32"],
+    )
     args = parser.parse_args(argv)
-    space = GrammarSpace(load_grammar("standard"))
     results: dict[tuple[str, int], dict[str, Any]] = {}
     for seed in args.seeds:
-        for dtype in args.dtypes:
-            results[dtype, seed] = run(space, dtype, seed, args.iterations)
-            r = results[dtype, seed]
+        for variant in args.variants:
+            results[variant, seed] = run(variant, seed, args.iterations)
+            r = results[variant, seed]
             print(
-                f"  {dtype} seed {seed}: design {1000 * r['design']:.1f} ms/cand, "
+                f"  {variant} seed {seed}: design {1000 * r['design']:.1f} ms/cand, "
                 f"learn {r['learn']:.3f} s/iter",
                 file=sys.stderr,
                 flush=True,
@@ -100,18 +136,18 @@ def main(argv: list[str] | None = None) -> int:
         f"(ε schedule over the run), seeds {args.seeds}; load average "
         f"{load[0]:.1f} {load[1]:.1f} {load[2]:.1f} on {os.cpu_count()} CPUs"
     )
-    head = f"{'dtype':<9}{'design ms/cand':>16}{'late ms/cand':>14}{'learn s/iter':>14}"
+    head = f"{'variant':<9}{'design ms/cand':>16}{'late ms/cand':>14}{'learn s/iter':>14}"
     print(head)
     print("-" * len(head))
-    for dtype in args.dtypes:
-        rs = [results[dtype, s] for s in args.seeds]
+    for variant in args.variants:
+        rs = [results[variant, s] for s in args.seeds]
         print(
-            f"{dtype:<9}{1000 * np.mean([r['design'] for r in rs]):>16.1f}"
+            f"{variant:<9}{1000 * np.mean([r['design'] for r in rs]):>16.1f}"
             f"{1000 * np.mean([r['design_late'] for r in rs]):>14.1f}"
             f"{np.mean([r['learn'] for r in rs]):>14.3f}"
         )
-    if len(args.dtypes) == 2:
-        a, b = args.dtypes
+    for b in (v for v in args.variants if v != "float64" and "float64" in args.variants):
+        a = "float64"
         print(f"\nlearning curve, {a} | {b}")
         head = (
             f"{'seed':<6}{'first different proposal':>26}{'mean loss':>22}"

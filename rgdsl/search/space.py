@@ -18,6 +18,7 @@ Backends see only this protocol, so they run unchanged over the real grammar
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
@@ -30,6 +31,8 @@ __all__ = ["DEFAULT_MAX_DEPTH", "DesignSpace", "DesignState", "GrammarSpace"]
 
 #: The original's ``-d40`` search depth.
 DEFAULT_MAX_DEPTH = 40
+#: states whose rules' first matches a :class:`GrammarSpace` keeps (see ``actions``)
+MATCH_CACHE = 64
 
 
 @dataclass(frozen=True)
@@ -109,8 +112,10 @@ class GrammarSpace:
 
     def __init__(self, grammar: Any, *, max_depth: int = DEFAULT_MAX_DEPTH) -> None:
         from rgdsl import derive
+        from rgdsl.derive.match import host_index
 
         self._derive = derive
+        self._host_index = host_index
         self.grammar = grammar
         self.max_depth = max_depth
         self.rule_names = tuple(grammar.rule_names)
@@ -119,6 +124,10 @@ class GrammarSpace:
         from rgdsl.search.ghs.features import FEATURE_BASE_WIDTH
 
         self.feature_width = FEATURE_BASE_WIDTH + len(self._labels)
+        # the first applicable match of each rule at the latest states, as ``actions`` found
+        # them: a search steps every action of a state it has just listed, and matching again
+        # was a third of a step
+        self._matches: OrderedDict[str, tuple[Any, dict[int, Any]]] = OrderedDict()
 
     def initial(self) -> DesignState:
         graph = self._derive.initial_graph(self.grammar)
@@ -127,15 +136,38 @@ class GrammarSpace:
     def actions(self, state: DesignState) -> list[int]:
         if state.depth >= self.max_depth:
             return []
-        return sorted(self._derive.applicable_rules(self.grammar, state.graph))
+        return sorted(self._first_matches(state))
 
     def step(self, state: DesignState, action: int) -> DesignState:
         rule = self.grammar.rules[action]
-        matches = self._derive.applicable_matches(rule, state.graph)
-        if not matches:
+        hit = self._matches.get(state.key)
+        if hit is not None and hit[0] is state.graph and action in hit[1]:
+            match = hit[1][action]
+        else:
+            match = self._derive.first_applicable_match(rule, state.graph)
+        if match is None:
             raise DeriveError(f"rule {action} ({rule.name!r}) has no applicable match here")
-        graph = self._derive.apply_rule(state.graph, rule, matches[0])
+        graph = self._derive.apply_rule(state.graph, rule, match)
         return DesignState(graph, (*state.rules, action), self._derive.canonical_hash(graph))
+
+    def _first_matches(self, state: DesignState) -> dict[int, Any]:
+        """Rule index → its first applicable match (``applicable_matches(...)[0]``), for the
+        rules that have one; remembered for the last :data:`MATCH_CACHE` states."""
+        hit = self._matches.get(state.key)
+        if hit is not None and hit[0] is state.graph:
+            self._matches.move_to_end(state.key)
+            return hit[1]
+        graph = state.graph
+        index = self._host_index(graph)
+        found = {}
+        for i, rule in enumerate(self.grammar.rules):
+            match = self._derive.first_applicable_match(rule, graph, index=index)
+            if match is not None:
+                found[i] = match
+        self._matches[state.key] = (graph, found)
+        if len(self._matches) > MATCH_CACHE:
+            self._matches.popitem(last=False)
+        return found
 
     def is_complete(self, state: DesignState) -> bool:
         return bool(self._derive.is_complete(state.graph))

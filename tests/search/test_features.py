@@ -98,3 +98,27 @@ def test_world_pose_chains_parent_offsets_and_conjugate_joint_rotations() -> Non
     expected = np.array([2.0, 0, 0]) + quat_rotate(conj, np.array([1.0, 0, 0]))
     np.testing.assert_allclose(x[2, 24:27], expected, atol=1e-12)
     np.testing.assert_allclose(x[1, 31:34], quat_rotate(conj, np.array([0.0, 0, 1])))
+
+
+def test_a_step_applies_the_first_applicable_match_whether_or_not_actions_listed_it(
+    space,
+) -> None:
+    """``actions`` remembers each rule's first match for the step that follows; a space that
+    never lists a state (so matches afresh) must derive exactly the same design (same node
+    order, so the same features)."""
+    from rgdsl.lang import load_grammar
+    from rgdsl.search import GrammarSpace
+
+    never_listed = GrammarSpace(load_grammar("standard"))
+    rng = np.random.default_rng(7)
+    state = space.initial()
+    for _ in range(25):
+        actions = space.actions(state)
+        if not actions:
+            break
+        for a in actions:
+            listed = space.step(state, a)
+            fresh = never_listed.step(state, a)
+            assert listed.key == fresh.key
+            assert np.array_equal(space.features(listed)[0], space.features(fresh)[0])
+        state = space.step(state, actions[int(rng.integers(len(actions)))])

@@ -120,6 +120,18 @@ def test_training_fits_the_lookup_table(space: ToySpace) -> None:
     assert last < first
 
 
+def test_a_float64_checkpoint_is_refused_by_a_float32_search_naming_the_setting(
+    space: ToySpace,
+) -> None:
+    from rgdsl.search.checkpoint import CheckpointError
+
+    old = _ghs(space, dtype="float64")
+    p = old.propose()
+    old.observe(p, toy_reward(p.state))
+    with pytest.raises(CheckpointError, match=r"trained in float64.*--option dtype=float64"):
+        _ghs(space, dtype="float32").restore(old.checkpoint())
+
+
 def test_checkpoint_restores_an_identical_search(space: ToySpace) -> None:
     a = _ghs(space, seed=3)
     for _ in range(4):

@@ -554,6 +554,15 @@ def _dtype_name(tensor: torch.Tensor) -> str:
 def _weights(value: Any, live: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """The saved weights, each checked against the live parameter's dtype and shape."""
     saved = ck.as_dict(value, "state.model")
+    want = {_dtype_name(t) for t in live.values()}
+    have = {v.get("dtype") for v in saved.values() if isinstance(v, dict)}
+    if have and have != want and len(have) == 1 and len(want) == 1:
+        (old,), (new,) = have, want
+        raise ck.CheckpointError(
+            f"state.model: the value network was trained in {old}, and this search computes "
+            f"in {new}; a search keeps its numerics, so resume it with "
+            f"--option dtype={old} (its store's setting)"
+        )
     if set(saved) != set(live):
         missing, extra = sorted(set(live) - set(saved)), sorted(set(saved) - set(live))
         raise ck.CheckpointError(
