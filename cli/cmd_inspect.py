@@ -11,51 +11,11 @@ replayed against that grammar and must reproduce the stored design.
 from __future__ import annotations
 
 import json
-from collections import Counter
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import click
 
-if TYPE_CHECKING:
-    from rgdsl.robot import Robot
-
-__all__ = ["inspect_cmd", "robot_report"]
-
-
-def robot_report(robot: Robot, nominal: Robot | None = None) -> dict:
-    """The report as plain data.
-
-    ``nominal`` is the same robot built without the body-mass normalisation; with it, each link
-    also reports the mass its attributes say (``nominal_mass``) and whether the normalisation
-    rewrote it (``normalised``), so the hidden rule of the original is visible.
-    """
-    from rgdsl.robot.mass import is_body_link
-
-    nominal_links = nominal.links if nominal is not None else robot.links
-    return {
-        "links": len(robot.links),
-        "dof": robot.dof,
-        "joints": dict(sorted(Counter(link.joint_type for link in robot.links).items())),
-        "total_mass": robot.total_mass,
-        "per_link": [
-            {
-                "index": link.index,
-                "parent": link.parent,
-                "node": link.node,
-                "symbol": link.symbol,
-                "joint": link.joint_type,
-                "mirrored": link.mirrored,
-                "shape": link.shape,
-                "length": link.length,
-                "radius": link.radius,
-                "mass": link.mass,
-                "nominal_mass": plain.mass,
-                "normalised": is_body_link(link),
-            }
-            for link, plain in zip(robot.links, nominal_links, strict=True)
-        ],
-    }
+__all__ = ["inspect_cmd"]
 
 
 @click.command("inspect")
@@ -67,6 +27,7 @@ def inspect_cmd(design: Path, as_json: bool, grammar: str | None, force: bool) -
     """Describe the robot of DESIGN (a design file written by `rgc derive -o`)."""
     from rgdsl.derive.designfile import load_design
     from rgdsl.robot import build_robot
+    from rgdsl.robot.report import robot_report
 
     g = None
     if grammar is not None:
