@@ -155,21 +155,27 @@ def _design_graph(grammar: Any, record: Any) -> Any:
 
 
 def _terrain_result(run: RunContents, record: Any, terrain: str) -> tuple[int, float | None]:
-    """The seed and reward of the design's best result on ``terrain`` (the record's own when
-    the store has no per-terrain rows)."""
+    """The seed and reward of the design's best result on ``terrain``: the record's own when
+    the store has no per-terrain rows, its seed and no reward when ``terrain`` has not
+    evaluated this design (a terrain ``rgc eval-store`` has not reached yet)."""
+    if not run.evaluators:
+        return record.eval_seed, record.reward
     best = run.best_on(record.design_hash, terrain)
     if best is None:
-        return record.eval_seed, record.reward
+        return record.eval_seed, None
     return best.eval_seed, best.reward
 
 
 def _gait_caption(gait: Any, frames: int) -> str:
-    same = (
-        "the same as stored"
-        if gait.reproduced
-        else f"stored {_number(gait.stored_reward)}: not reproduced, so this is not exactly "
-        f"the gait the search scored"
-    )
+    if gait.reproduced:
+        same = "the same as stored"
+    elif gait.stored_reward is None:
+        same = "the store has no valid result of this design on this terrain to compare"
+    else:
+        same = (
+            f"stored {_number(gait.stored_reward)}: not reproduced, so this is not exactly the "
+            f"gait the search scored"
+        )
     return (
         f"Gait on {gait.terrain}: {frames} instants of the optimised episode, faint (early) to "
         f"solid (late). Re-evaluated with seed {gait.seed}: reward "

@@ -223,3 +223,20 @@ def test_the_grammar_source_the_store_kept_is_on_the_page(random_store: Path) ->
     run = read_run(random_store)
     page = build_report(random_store, NO_PICTURES)
     assert run.meta.grammar_text and html.escape(run.meta.grammar_text) in page
+
+
+def test_a_terrain_added_later_shows_designs_it_has_not_reached_as_missing(tmp_path) -> None:
+    from report_stores import identity
+
+    from rgdsl.store import Store, TerrainResult, evaluator_key
+
+    store = handmade(
+        tmp_path / "s.sqlite", [record(0, 4.5, design="a"), record(1, 4.2, design="b")]
+    )
+    wall = {**identity(), "terrain": "wall"}
+    with Store.open(store, write=True) as writing:  # as `rgc eval-store --terrain wall` does
+        writing.register_evaluator("wall", wall)
+        writing.add_terrain_result(TerrainResult("b", "wall", evaluator_key(wall), 1, 3.9))
+    page = build_report(store, NO_PICTURES)
+    assert "score 4.5000 (flat 4.5000, wall —)" in page
+    assert "score 4.2000 (flat 4.2000, wall 3.9000)" in page
