@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rgdsl.control.profiles import PROFILES
+
 
 @dataclass(frozen=True)
 class Reference:
@@ -114,7 +116,7 @@ def reward(job: tuple[int, str, str, int]) -> tuple[int, str, int, float | None,
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--profile", default="paper", choices=["paper", "quick", "tiny"])
+    parser.add_argument("--profile", default="paper", choices=list(PROFILES))
     parser.add_argument("--seeds", default="0,1,2")
     parser.add_argument(
         "--actuator",

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from rgdsl.app.evaluator import SimEvaluator
+from rgdsl.control.profiles import PROFILES
 from rgdsl.lang import load_grammar
 from rgdsl.search import GrammarSpace, get_backend, run_search
 from rgdsl.store import SearchMeta, Store
@@ -146,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grammar", default="standard")
     parser.add_argument("--terrain", default="flat")
-    parser.add_argument("--profile", default="quick", choices=["paper", "quick", "tiny"])
+    parser.add_argument("--profile", default="quick", choices=list(PROFILES))
     parser.add_argument("--budget", type=int, default=20, help="iterations per run")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--algos", nargs="+", default=["ghs", "mcts", "random"])
