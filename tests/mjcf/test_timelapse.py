@@ -291,3 +291,23 @@ def test_render_refuses_a_timelapse_too_long_to_replay_before_writing_anything(
     result = CliRunner().invoke(main, args, catch_exceptions=False)
     assert result.exit_code == 1 and "more than 600 s of simulation" in result.output
     assert not out.exists()
+
+
+def test_a_videos_tracking_camera_stands_back_for_the_robots_largest_pose(
+    frozen_lake_robot,
+) -> None:
+    from rgdsl.mjcf.render import _camera, fitted_distance
+
+    model = build_model(frozen_lake_robot, "flat")
+    config = RenderConfig(width=160, height=120)
+    episode = replay(model, range(0, 12 * 16 + 1, 8), controls=_gait(model, 12))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    distance = _camera(model, config, data, reach=episode.reach).distance
+    needed = []
+    for state in episode.states:
+        mujoco.mj_setState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        mujoco.mj_forward(model, data)
+        needed.append(fitted_distance(model, data, config))
+    assert distance >= max(needed) - 1e-9  # every pictured pose fits
+    assert distance > needed[0]  # the start pose alone would have framed it too tightly
