@@ -7,8 +7,11 @@ once, so a script and the command line cannot disagree: which file a grammar arg
 (:mod:`~rgdsl.app.designs`), how text settings become typed configs
 (:mod:`~rgdsl.app.assignments`), what a search evaluates and when stored results may be reused
 (:mod:`~rgdsl.app.evaluator`), how a search job is assembled and resumed
-(:mod:`~rgdsl.app.search_job`), which counting method answers (:mod:`~rgdsl.app.counting`) and
-how a store's designs rank (:mod:`~rgdsl.app.ranking`).
+(:mod:`~rgdsl.app.search_job`, several terrains: :mod:`~rgdsl.app.multi_terrain`), which
+counting method answers (:mod:`~rgdsl.app.counting`), how a store's designs rank
+(:mod:`~rgdsl.app.ranking`) and what a result's replay shows (:mod:`~rgdsl.app.replays`).
+The one robot loader sits lower, in :mod:`rgdsl.robot.load`, because the evaluator and the
+environments need it too.
 
 Nothing in the stages imports this package; ``cli`` sits on top of it and keeps only options,
 display, messages and exit codes. The modules import the heavy stages (MuJoCo, torch) inside
