@@ -16,6 +16,8 @@ from typing import Any
 import click
 from rgdsl.cli.options import WORKERS, sets_option, threads_option
 
+from rgdsl.mjcf.actuators import ACTUATOR_MODELS
+
 __all__ = ["eval_store"]
 
 
@@ -45,7 +47,7 @@ def _profiles() -> list[str]:
 @sets_option
 @click.option(
     "--actuator",
-    type=click.Choice(["bullet", "servo"]),
+    type=click.Choice(list(ACTUATOR_MODELS)),
     default=None,
     help="Joint motors (default: the store's).",
 )
