@@ -57,15 +57,8 @@ def _make_plan(rule: Rule) -> _Plan:
     return _Plan(kept, kept_rhs, created, tuple(preserved), tuple(created_edges))
 
 
-_PLANS: dict[int, tuple[Rule, _Plan]] = {}
-
-
 def _plan(rule: Rule) -> _Plan:
-    entry = _PLANS.get(id(rule))
-    if entry is None or entry[0] is not rule:
-        entry = (rule, _make_plan(rule))
-        _PLANS[id(rule)] = entry
-    return entry[1]
+    return rule.derived(_make_plan)
 
 
 def _kept_label(rule: Rule, r: int, old: NodeLabel) -> NodeLabel:

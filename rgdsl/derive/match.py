@@ -92,15 +92,8 @@ class _Plan:
                 self.ahead[earlier].append((pe, pe.source == earlier))
 
 
-_PLANS: dict[int, tuple[Rule, _Plan]] = {}
-
-
 def _plan(rule: Rule) -> _Plan:
-    entry = _PLANS.get(id(rule))
-    if entry is None or entry[0] is not rule:
-        entry = (rule, _Plan(rule))
-        _PLANS[id(rule)] = entry
-    return entry[1]
+    return rule.derived(_Plan)
 
 
 def _anchor(plan: _Plan, i: int) -> PatternEdge | None:

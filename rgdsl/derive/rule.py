@@ -35,8 +35,9 @@ grammar compiled from ``.rg`` equals the same grammar imported from DOT.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.diag import Span
@@ -143,6 +144,11 @@ class RhsEdge:
         return self.label is None
 
 
+_T = TypeVar("_T")
+#: Where :meth:`Rule.derived` keeps its values on a rule (not a dataclass field).
+_DERIVED = "_derived"
+
+
 @dataclass(frozen=True)
 class Rule:
     """One production: rewrite a match of ``lhs_nodes``/``lhs_edges`` into the RHS graph.
@@ -160,6 +166,31 @@ class Rule:
     rhs_nodes: tuple[RhsNode, ...]
     rhs_edges: tuple[RhsEdge, ...]
     span: Span | None = field(default=None, compare=False)
+
+    def derived(self, build: Callable[[Rule], _T]) -> _T:
+        """``build(self)``, computed once per rule object and kept on it (the matcher's and
+        the rewriter's per-rule plans).
+
+        The value lives and dies with the rule, so a rule built, used and dropped (a grammar
+        compiled in a loop, a language-server edit) leaves nothing behind, and a new rule can
+        never be handed an old rule's plan, as a table keyed by ``id(rule)`` could once the
+        id is reused. It is no field: equality, hashing and pickles ignore it.
+        """
+        cache: dict[Callable[[Rule], Any], Any] | None = self.__dict__.get(_DERIVED)
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, _DERIVED, cache)
+        try:
+            return cache[build]
+        except KeyError:
+            value = cache[build] = build(self)
+            return value
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != _DERIVED}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
 
     @property
     def kind(self) -> str:
