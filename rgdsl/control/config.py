@@ -22,7 +22,28 @@ from typing import Any
 from rgdsl.diag import ConfigError
 from rgdsl.settings import describe, parse_value
 
-__all__ = ["FIR_TAPS", "SIZE_LIMITS", "MPPIConfig", "apply_overrides", "default_nthread"]
+__all__ = [
+    "FIR_TAPS",
+    "REWARD_DIR",
+    "REWARD_UP",
+    "REWARD_VEL",
+    "SIZE_LIMITS",
+    "MPPIConfig",
+    "apply_overrides",
+    "default_nthread",
+]
+
+#: The original's reward weights (RoboGrammar's forward-locomotion reward) in MuJoCo's z-up
+#: frame, the one place they are written: per sim step r = dir·R[:,0] + up·R[:,1] + vel·v,
+#: with R the root body's rotation (columns: its local axes in world coordinates) and v the
+#: root's world linear velocity. The original scores −2·(base x axis)ₓ + 2·(base y axis)ᵧ +
+#: 2·vₓ in Bullet's y-up world; Bullet's world y is MuJoCo's world z, local axes keep their
+#: meaning, so an upright robot heading +x standing still scores 4. MPPI's evaluation
+#: (:mod:`rgdsl.control.reward`) and the dm_control environments (:mod:`rgdsl.envs.reward`)
+#: both read these.
+REWARD_DIR: tuple[float, float, float] = (-2.0, 0.0, 0.0)
+REWARD_UP: tuple[float, float, float] = (0.0, 0.0, 2.0)
+REWARD_VEL: tuple[float, float, float] = (2.0, 0.0, 0.0)
 
 #: RoboGrammar's low-pass noise filter (pass < 2 Hz, stop > 4 Hz at 15 Hz control rate).
 FIR_TAPS: tuple[float, ...] = (
@@ -116,9 +137,9 @@ class MPPIConfig:
     warm_sigma: float = 0.25
     fir_taps: tuple[float, ...] = field(default=FIR_TAPS)
     result_bound: float = 10.0
-    reward_dir: tuple[float, float, float] = (-2.0, 0.0, 0.0)
-    reward_up: tuple[float, float, float] = (0.0, 0.0, 2.0)
-    reward_vel: tuple[float, float, float] = (2.0, 0.0, 0.0)
+    reward_dir: tuple[float, float, float] = REWARD_DIR
+    reward_up: tuple[float, float, float] = REWARD_UP
+    reward_vel: tuple[float, float, float] = REWARD_VEL
     max_speed: float = 100.0
     nthread: int | None = None
     seed: int = 0

@@ -52,23 +52,3 @@ def transform_compose(pos_a: Vec3, quat_a: Quat, pos_b: Vec3, quat_b: Quat) -> t
     """Pose of frame b given in frame a, expressed in a's parent: (p_a + R_a p_b, q_a q_b)."""
     r = quat_rotate(quat_a, pos_b)
     return (pos_a[0] + r[0], pos_a[1] + r[1], pos_a[2] + r[2]), quat_mul(quat_a, quat_b)
-
-
-# --- the original's reward in MuJoCo's frame ------------------------------------------------
-# The original (§4.4) scores, per sim step, with the base link's world axes in Bullet's y-up
-# world:  r = −2·(base x-axis)ₓ + 2·(base y-axis)ᵧ + 2·vₓ.  Under R_x(90°) the world x
-# component is unchanged and Bullet's world y is MuJoCo's world z, while the base's *local*
-# axes keep their meaning. So in MuJoCo, with R = the root body's xmat (columns = local axes
-# in world coordinates) and v = the world velocity of the root link's centre (the root body
-# origin, i.e. the free joint's qvel[0:3]):
-#
-#     r = −2·R[0, 0] + 2·R[2, 1] + 2·v[0]
-#
-# Upright and heading +x (local x along −x, local y along +z) gives R[0, 0] = −1, R[2, 1] = 1,
-# so a still robot scores 4 per sim step, as in the original.
-
-#: (world component, local axis column, weight) of the heading and uprightness terms.
-HEADING_TERM: tuple[int, int, float] = (0, 0, -2.0)
-UPRIGHT_TERM: tuple[int, int, float] = (2, 1, 2.0)
-#: weight of the world-x velocity of the root link's centre.
-VELOCITY_WEIGHT: float = 2.0

@@ -8,6 +8,7 @@ import pytest
 
 from rgdsl.control import MPPIConfig, StateLayout, step_rewards
 from rgdsl.diag import EvaluationError
+from rgdsl.envs.reward import forward_reward
 
 CONFIG = MPPIConfig()
 
@@ -51,6 +52,23 @@ def test_reward_matches_the_rotation_matrix_of_any_pose(quadruped):
         expected = -2 * rot[0, 0] + 2 * rot[2, 1] + 2 * qvel[0]
         got = step_rewards(_state(quadruped, qpos, qvel), layout, CONFIG)
         assert got == pytest.approx(expected)
+
+
+def test_the_environments_score_every_state_as_the_evaluation_does(quadruped):
+    """Two implementations of one reward (MPPI's, on state rows; dm_control's, on xmat) with
+    the weights from one place: they agree on any pose and velocity, in a real model."""
+    rng = np.random.default_rng(1)
+    data = mujoco.MjData(quadruped)
+    layout = StateLayout.from_model(quadruped)
+    for _ in range(8):
+        qpos = quadruped.qpos0.copy()
+        quat = rng.normal(size=4)
+        qpos[3:7] = quat / np.linalg.norm(quat)
+        qvel = rng.normal(size=quadruped.nv)
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        mujoco.mj_kinematics(quadruped, data)
+        mppi = step_rewards(_state(quadruped, qpos, qvel), layout, CONFIG)
+        assert forward_reward(data.xmat[1], data.qvel[0:3]) == pytest.approx(mppi, abs=1e-12)
 
 
 def test_rewards_are_computed_for_a_whole_batch_of_states(quadruped):
