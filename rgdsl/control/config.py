@@ -1,6 +1,6 @@
 """MPPI configuration: every constant of RoboGrammar's controller in one frozen dataclass.
 
-The defaults are the original's (``original-semantics.md`` §4.1, paper Table 2): dt 1/240 s,
+The defaults are the original's (``docs/compatibility.md`` §4.1, paper Table 2): dt 1/240 s,
 16 sim steps per control input, an episode of 128 control steps, horizon 16 (32 on the wall
 terrain), 512 samples for the warm-up update and 64 afterwards, κ = 1, discount 0.99 per
 control step, history σ 0.05, warm-start σ 0.25, the 5-tap FIR noise filter and a result bound

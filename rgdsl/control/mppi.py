@@ -1,6 +1,6 @@
 """RoboGrammar's MPPI controller, with every rollout in MuJoCo's C thread pool.
 
-The algorithm is the original's (``original-semantics.md`` §4.2):
+The algorithm is the original's (``docs/compatibility.md`` §4.2):
 
 - **update(K)**: draw K input sequences (:mod:`rgdsl.control.sampler`) with seeds
   ``seed + k``, roll each out for H control steps from the main sim's state, score each with

@@ -2,7 +2,7 @@
 
 These are the values a design graph carries on its terminal nodes (:class:`LinkAttrs`) and
 terminal edges (:class:`JointAttrs`). The defaults are the original RoboGrammar's struct
-defaults (``original-semantics.md`` §1.2), so a grammar imported from the original's DOT format
+defaults (``docs/compatibility.md`` §1.2), so a grammar imported from the original's DOT format
 and the same grammar written in ``.rg`` compile to equal records.
 
 All lengths are metres, angles radians, densities kg per metre of link length (RoboGrammar's
@@ -28,7 +28,7 @@ __all__ = [
 ]
 
 #: Radius that marks a body segment in the original RoboGrammar: every link of this radius gets
-#: its density rewritten by the body-mass normalisation (original-semantics §2.2,
+#: its density rewritten by the body-mass normalisation (docs/compatibility.md §2.2,
 #: :mod:`rgdsl.robot.mass`). Here, below the robot layer, so that ``rgc check`` can warn.
 BODY_RADIUS = 0.045
 
@@ -89,7 +89,7 @@ class JointAttrs:
 
     ``offset`` is the position along the parent (0 = start, 1 = end). ``rotation_axis`` and
     ``rotation_angle`` give the joint-frame rotation from parent to child; the child's frame is
-    the parent's rotated by the *conjugate* of it (original-semantics §2.3). ``axis`` is the
+    the parent's rotated by the *conjugate* of it (docs/compatibility.md §2.3). ``axis`` is the
     hinge axis in the child joint frame. ``limits`` is ``None`` for an unlimited hinge.
     """
 

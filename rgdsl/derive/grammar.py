@@ -142,7 +142,7 @@ class Grammar:
     def pattern_labels(self) -> tuple[str, ...]:
         """Sorted set of node symbols required by any LHS, plus ``""`` for "any/terminal".
 
-        This is the original's GNN label vocabulary (original-semantics §6.7): for
+        This is the original's GNN label vocabulary (docs/compatibility.md §6.7): for
         ``standard`` it is ``('', 'body', 'head', 'limb', 'limb_link', 'robot', 'tail')``.
         """
         labels = {""}

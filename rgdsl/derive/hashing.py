@@ -28,7 +28,7 @@ Weisfeiler-Lehman hash: isomorphic graphs still share it, but two non-isomorphic
 confirms such hashes with an exact isomorphism test, so it is exact for every graph.
 
 The original's ``std::hash<Graph>`` is a local invariant that merges non-isomorphic designs
-(original-semantics §6.4); :data:`HASH_VERSION` marks this scheme, which replaces it.
+(docs/compatibility.md §6.4); :data:`HASH_VERSION` marks this scheme, which replaces it.
 """
 
 from __future__ import annotations

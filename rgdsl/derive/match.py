@@ -1,4 +1,4 @@
-"""Finding where a rule's left-hand side occurs in a design graph (original-semantics §1.4–§1.5).
+"""Finding where a rule's left-hand side occurs in a design graph (docs/compatibility.md §1.4–§1.5).
 
 Terms
 -----

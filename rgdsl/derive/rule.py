@@ -17,7 +17,7 @@ label
     An edge label with ``symbol=None`` is an anonymous nonterminal connector (the original's
     unlabelled, untyped edges such as ``limb_link -> limb``).
 
-Rule semantics (original-semantics §1.3–§1.6)
+Rule semantics (docs/compatibility.md §1.3–§1.6)
 ---------------------------------------------
 - LHS nodes not named in the RHS are *deleted*; nodes named on both sides are *kept* (in LHS
   order) and possibly retyped or modified; RHS-only nodes are *created* (in RHS order).

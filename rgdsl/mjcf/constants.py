@@ -1,4 +1,4 @@
-"""Simulation constants of the original (original-semantics §0, §3), in MuJoCo's z-up frame."""
+"""Simulation constants of the original (docs/compatibility.md §0, §3), in MuJoCo's z-up frame."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Emit a :class:`Robot` (and optionally a terrain) as a MuJoCo model, through ``mujoco.MjSpec``.
 
-The mapping from the original's Bullet robot (original-semantics §2.3, §3, §9):
+The mapping from the original's Bullet robot (docs/compatibility.md §2.3, §3, §9):
 
 - **Bodies.** Each rigid group (a link plus everything welded to it by fixed joints) is one
   MuJoCo body named after its first link; its frame is that link's frame (the capsule

@@ -2,7 +2,7 @@
 
 The original simulates in a y-up world (x forward, y up, z lateral) and starts every robot
 rotated 180° about y, so the root link's local +x points along world −x and the root segment
-is the robot's front (original-semantics §3, "presimulate"). MuJoCo is z-up. rgdsl rotates
+is the robot's front (docs/compatibility.md §3, "presimulate"). MuJoCo is z-up. rgdsl rotates
 the whole original scene by +90° about x, which maps Bullet (x, y, z) to MuJoCo (x, −z, y):
 forward stays +x, up becomes +z, and the original's lateral +z becomes MuJoCo's −y.
 

@@ -1,7 +1,7 @@
 """Mass and inertia of links and of rigid groups merged into one MuJoCo body.
 
 The original sets mass = length × density and uses Bullet's box approximation for a capsule:
-the inertia of its bounding box (L + 2r) × 2r × 2r (original-semantics §2.3). Cylinders use
+the inertia of its bounding box (L + 2r) × 2r × 2r (docs/compatibility.md §2.3). Cylinders use
 Bullet's cylinder formula about the x axis. Merged groups add the links' inertias about the
 group's centre of mass (parallel-axis theorem).
 """

@@ -1,7 +1,7 @@
 """A numpy reference of the original's joint motor: Bullet's discrete velocity-level law.
 
 This is the specification :mod:`rgdsl.mjcf.actuators` is measured against, written out step
-by step so a test can put the two side by side (original-semantics §2.4, §3). It lives beside
+by step so a test can put the two side by side (docs/compatibility.md §2.4, §3). It lives beside
 the actuators because it describes what they emulate; it uses MuJoCo only for the rigid-body
 terms (joint-space inertia ``M(q)`` and bias forces ``c(q, v)``) of the model it steps, so the
 motor law is the only thing being compared. It is slow (Python per step) and contact-free,

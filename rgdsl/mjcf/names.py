@@ -5,7 +5,7 @@ dm_control's PyMJCF (which forbids ``/`` in identifiers), and the same robot alw
 same names:
 
 - body ``link{i}`` for each *rigid group* (a link and every link welded to it by fixed joints,
-  merged into one MuJoCo body named after the group's first link; original-semantics §3);
+  merged into one MuJoCo body named after the group's first link; docs/compatibility.md §3);
 - geom ``geom{i}`` for every link, in the body of its rigid group;
 - joint ``root`` (the free joint of link 0) and ``hinge{i}`` for each hinge link;
 - actuator ``motor{i}`` for each hinge link, in DOF order;

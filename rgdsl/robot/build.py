@@ -1,4 +1,4 @@
-"""Unfolding a design graph into a :class:`~rgdsl.robot.model.Robot` (original-semantics §2.1).
+"""Unfolding a design graph into a :class:`~rgdsl.robot.model.Robot` (docs/compatibility.md §2.1).
 
 Root
     The first node (in node order) whose link has ``base=True``; otherwise start at node 0 and

@@ -1,4 +1,4 @@
-"""The original's body-mass normalisation (original-semantics §2.2).
+"""The original's body-mass normalisation (docs/compatibility.md §2.2).
 
 Links whose radius is close to 0.045 m (``numpy.isclose`` tolerances) count as body segments.
 All their densities are reset to ``length × density`` of the *last* body link found divided by

@@ -1,4 +1,4 @@
-"""The kinematic tree a complete design unfolds into (original-semantics §2.1–§2.3).
+"""The kinematic tree a complete design unfolds into (docs/compatibility.md §2.1–§2.3).
 
 A design graph is a DAG: mirrored limb pairs are two parallel edges to one subtree. The robot
 is its unfolding, a tree of :class:`Link` records in breadth-first order from the root, each

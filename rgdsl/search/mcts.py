@@ -1,4 +1,4 @@
-"""Monte Carlo tree search with UCT-RAVE on the *maximum* reward (original-semantics §6.3).
+"""Monte Carlo tree search with UCT-RAVE on the *maximum* reward (docs/compatibility.md §6.3).
 
 Terms
 -----

@@ -1,4 +1,4 @@
-"""Random search, as the original's baseline (original-semantics §6.2).
+"""Random search, as the original's baseline (docs/compatibility.md §6.2).
 
 Each iteration makes up to ``max_tries`` attempts. An attempt is a random walk from the initial
 graph that picks *uniformly among the applicable rules* at each step until none applies (the

@@ -1,6 +1,6 @@
 """The design space a search walks: states, actions, and the step from one to the next.
 
-Terms (original-semantics §1.7)
+Terms (docs/compatibility.md §1.7)
 -------------------------------
 state
     A design graph (partial or complete) together with the rule indices applied to reach it

@@ -2,7 +2,7 @@
 
 A terrain file describes static boxes in MuJoCo's frame (x forward, y left, z up; the ground
 top is z = 0 where the robot starts) and, optionally, seeded *generators* that place boxes the
-way the original's terrain tasks do (original-semantics §5). Every random draw comes from
+way the original's terrain tasks do (docs/compatibility.md §5). Every random draw comes from
 ``numpy.random.RandomState(seed)`` in the original's order, so a file with ``seed = 0``
 reproduces the original's seed-0 terrains exactly. See ``docs/terrains.md``.
 

@@ -1,7 +1,7 @@
 """Terrain generators: the original's seeded task terrains as boxes.
 
 Each generator reproduces one of the original's ``tasks.py`` terrains in MuJoCo's frame
-(original (x, y, z) → MuJoCo (x, −z, y); original-semantics §5). Draws come from
+(original (x, y, z) → MuJoCo (x, −z, y); docs/compatibility.md §5). Draws come from
 ``numpy.random.RandomState(seed)`` in the original's order; where the original builds a
 second ``RandomState(seed)`` (gap and step heights) the generator does too, so seed 0 gives
 the original's seed-0 coordinates.

@@ -1,6 +1,6 @@
 """The DOT rule builder, kept apart so the mapping onto :class:`Rule` is read in one place.
 
-It is where the importer follows the original's rule construction (original-semantics §1.3).
+It is where the importer follows the original's rule construction (docs/compatibility.md §1.3).
 """
 
 from __future__ import annotations

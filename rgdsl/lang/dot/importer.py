@@ -2,7 +2,7 @@
 
 The original (allanzhao/RoboGrammar) writes a grammar as a sequence of ``digraph NAME {...}``
 blocks, one rule each, with subgraphs ``L`` (the pattern) and ``R`` (the replacement).
-This module reads that dialect (original-semantics.md §1.1) with a small hand-written lexer
+This module reads that dialect (docs/compatibility.md §1.1) with a small hand-written lexer
 (:mod:`~rgdsl.lang.dot.lex`) and recursive-descent parser (:mod:`~rgdsl.lang.dot.parse`), so
 every problem is reported at its own ``path:line:col``, and maps each digraph onto
 :class:`~rgdsl.derive.rule.Rule` exactly as the original builds rules (§1.2, §1.3;

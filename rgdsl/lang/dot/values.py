@@ -1,7 +1,7 @@
 """The DOT attribute value parsers, kept apart so the accepted forms and ranges read as one table.
 
 The ranges match what the ``.rg`` compiler accepts, so every imported grammar can be printed
-as ``.rg`` and compiled back (original-semantics §1.2).
+as ``.rg`` and compiled back (docs/compatibility.md §1.2).
 """
 
 from __future__ import annotations

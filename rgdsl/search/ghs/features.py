@@ -1,4 +1,4 @@
-"""Per-link GNN input features, exactly the original's ``Preprocessor`` (original-semantics §6.7).
+"""Per-link GNN input features: the original's ``Preprocessor`` (docs/compatibility.md §6.7).
 
 One GNN node per *link* of the unfolded robot (mirrored copies are separate nodes); each node
 covers the link and its parent joint. Row layout (width ``34 + len(labels)``, 41 for the

@@ -1,4 +1,4 @@
-"""The value network V(s): the original's DiffPool GNN (``Net.py``, original-semantics §6.6).
+"""The value network V(s): the original's DiffPool GNN (``Net.py``, docs/compatibility.md §6.6).
 
 ``GNN(in, hidden, out, lin)`` is three ``DenseSAGEConv`` layers (in→hidden→hidden→out, no
 normalisation, each followed by ReLU) whose outputs are concatenated (2·hidden + out features);
