@@ -42,10 +42,21 @@ class RgdslWalker(legacy_base.Walker):
         name: str = "rgdsl",
         initializer: Any = None,
     ) -> None:
+        from rgdsl.diag import ConfigError
         from rgdsl.mjcf.emit import to_xml_string
 
+        config = config or ActuatorConfig()
+        if config.model in ("constraint", "clutch"):
+            # Their dials must hang from the world and be integrated by semi-implicit Euler;
+            # composer attaches a walker under a moving frame and the arena owns the options.
+            raise ConfigError(
+                f"the dm_control walker cannot use the {config.model!r} actuator model (its "
+                f"motor dials need the world body and MuJoCo's Euler integrator, which a "
+                f"composer arena does not give a walker); use ActuatorConfig(model='bullet') "
+                f"or 'servo'."
+            )
         super()._build(initializer=initializer)
-        root = mjcf.from_xml_string(to_xml_string(robot, None, config=config or ActuatorConfig()))
+        root = mjcf.from_xml_string(to_xml_string(robot, None, config=config))
         root.model = name
         root.find("joint", names.ROOT_JOINT).remove()
         # The arena owns the scene-wide settings (the task sets the timesteps); keep the

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 
 from rgdsl.mjcf import ActuatorConfig, compile_model, names
 from rgdsl.terrain import load_terrain
@@ -78,3 +79,11 @@ def test_a_result_records_the_constraint_model(quadruped) -> None:
         quadruped, "flat", actuator=EvalResult.from_json(result.to_json()).actuator
     )
     assert replay.neq == len(quadruped.dof_links)
+
+
+def test_the_dm_control_walker_refuses_the_constraint_level_models(quadruped) -> None:
+    from rgdsl.diag import ConfigError
+    from rgdsl.envs.walker import RgdslWalker
+
+    with pytest.raises(ConfigError, match="Euler integrator"):
+        RgdslWalker(quadruped, config=ActuatorConfig(model="clutch"))
