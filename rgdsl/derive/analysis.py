@@ -236,14 +236,27 @@ def analyse(
     out: list[Diagnostic] = []
     for rule in grammar.rules:
         _tree_checks(rule, out)
-    nonterminals = {s.name for s in grammar.symbols if not s.terminal}
-    spans = {s.name: s.span for s in grammar.symbols}
     mentioned: set[str] = {grammar.start}
     for rule in grammar.rules:
         mentioned |= required(rule) | produced(rule)
     if used_symbols is not None:
         mentioned |= used_symbols
+    _unused_checks(grammar, mentioned, used_types, type_spans or {}, out)
+    _productivity_checks(grammar, mentioned, out)
+    _reachability_checks(grammar, mentioned, out)
+    _duplicate_checks(grammar, out)
+    _mass_rule_checks(grammar, out)
+    return out
 
+
+def _unused_checks(
+    grammar: Grammar,
+    mentioned: set[str],
+    used_types: set[str] | None,
+    type_spans: dict[str, Span | None],
+    out: list[Diagnostic],
+) -> None:
+    """RG325/RG326: symbols and types declared but never used."""
     for s in grammar.symbols:
         if s.name not in mentioned:
             out.append(
@@ -257,11 +270,16 @@ def analyse(
     if used_types is not None:
         for t in grammar.types:
             if t.name not in used_types:
-                span = (type_spans or {}).get(t.name, t.span)
+                span = type_spans.get(t.name, t.span)
                 out.append(
                     _warn("RG326", f"type '{t.name}' is declared but never used", span, None)
                 )
 
+
+def _productivity_checks(grammar: Grammar, mentioned: set[str], out: list[Diagnostic]) -> None:
+    """RG320: nonterminals that no sequence of rules can turn into terminals."""
+    nonterminals = {s.name for s in grammar.symbols if not s.terminal}
+    spans = {s.name: s.span for s in grammar.symbols}
     good = _productive(grammar)
     for s in grammar.symbols:
         if s.name in nonterminals and s.name in mentioned and s.name not in good:
@@ -276,6 +294,9 @@ def analyse(
                 )
             )
 
+
+def _reachability_checks(grammar: Grammar, mentioned: set[str], out: list[Diagnostic]) -> None:
+    """RG323 rules that can never match, RG322 unreachable rules, RG321 unreachable symbols."""
     everywhere: set[str] = {grammar.start}
     for rule in grammar.rules:
         everywhere |= produced(rule)
@@ -312,6 +333,9 @@ def analyse(
                 )
             )
 
+
+def _duplicate_checks(grammar: Grammar, out: list[Diagnostic]) -> None:
+    """RG324: a rule identical to an earlier one but for its name."""
     seen: dict[Rule, Rule] = {}
     for rule in grammar.rules:
         key = replace(rule, name="")
@@ -327,8 +351,6 @@ def analyse(
             )
         else:
             seen[key] = rule
-    _mass_rule_checks(grammar, out)
-    return out
 
 
 #: The original's body segment (length m, density kg/m): the part the body-mass normalisation
