@@ -197,6 +197,24 @@ def classify(err: UnexpectedInput) -> str | None:
         return None
 
 
+@dataclass(frozen=True)
+class _Place:
+    """Where a syntax error is reported: in the whole file, for a chunk at line0:col0."""
+
+    path: str
+    line: int
+    col: int
+    line0: int
+    col0: int
+    at_end: bool
+    cut_by: str | None
+
+    def span(self, width: int | None = None) -> Span:
+        if width is None:
+            return Span(self.path, self.line, self.col)
+        return Span(self.path, self.line, self.col, self.line, self.col + width)
+
+
 def describe_syntax_error(
     err: UnexpectedInput,
     text: str,
@@ -209,8 +227,30 @@ def describe_syntax_error(
     """A diagnostic for ``err``, raised while parsing ``text`` (a chunk starting at line0:col0).
 
     ``cut_by`` is the keyword that starts the next chunk, when there is one: an error at the
-    chunk's end is then reported at that keyword, as an unfinished statement.
+    chunk's end is then reported at that keyword, as an unfinished statement. The steps: place
+    the error in the file, then the first description that fits: an unexpected character, a
+    keyword where a name was due at a cut, a catalogued mistake, an unfinished statement, an
+    unexpected token.
     """
+    place = _place(err, text, path, line0, col0, cut_by)
+    if isinstance(err, UnexpectedCharacters):
+        return _unexpected_character(err, place)
+    expects = set(getattr(err, "accepts", None) or getattr(err, "expected", None) or ())
+    expected = _expected(expects)
+    if place.at_end and cut_by and expects == {"NAME"} and cut_by in keywords():
+        return _keyword_as_name(cut_by, place.span(len(cut_by)))
+    code = classify(err)
+    if code is not None:
+        return _catalogued(code, err, text, place, expected)
+    if place.at_end:
+        return _unfinished(place, expected)
+    return _unexpected_token(err, place, expects, expected)
+
+
+def _place(
+    err: UnexpectedInput, text: str, path: str, line0: int, col0: int, cut_by: str | None
+) -> _Place:
+    """The error's position in the whole file; lark's end-of-input errors go to the end."""
     at_end = isinstance(err, UnexpectedEOF) or (
         isinstance(err, UnexpectedToken) and err.token.type == "$END"
     )
@@ -221,74 +261,103 @@ def describe_syntax_error(
     if line == 1:
         col += col0 - 1
     line += line0 - 1
-    span = Span(path, line, col)
+    return _Place(path, line, col, line0, col0, at_end, cut_by)
+
+
+def _token_span(err: UnexpectedInput, place: _Place) -> Span:
+    """The offending token's first line, or the bare position at the end of input."""
     token = getattr(err, "token", None)
-    if token is not None and not at_end and str(token):
-        span = Span(path, line, col, line, col + len(str(token).split("\n")[0]))
+    if token is not None and not place.at_end and str(token):
+        return place.span(len(str(token).split("\n")[0]))
+    return place.span()
 
-    if isinstance(err, UnexpectedCharacters):
-        char = err.char
-        shown = repr(char) if char.isprintable() else f"U+{ord(char):04X}"
-        return Diagnostic(
-            "RG101",
-            Severity.ERROR,
-            f"unexpected character {shown}",
-            Span(path, line, col, line, col + 1),
-            help=_CHAR_HELP.get(char, _expected(err.allowed) or None),
-        )
 
-    expects = set(getattr(err, "accepts", None) or getattr(err, "expected", None) or ())
-    expected = _expected(expects)
-    where = f" before '{cut_by}'" if at_end and cut_by else ""
-    if at_end and cut_by and expects == {"NAME"} and cut_by in keywords():
-        return Diagnostic(
-            "RG108",
-            Severity.ERROR,
-            f"'{cut_by}' is a keyword and cannot be used as a name",
-            Span(path, line, col, line, col + len(cut_by)),
-            help=f"choose another name, e.g. '{cut_by}_'",
+def _unexpected_character(err: UnexpectedCharacters, place: _Place) -> Diagnostic:
+    """RG101, with a hint for the characters people type out of habit (``=``, ``;``, quotes)."""
+    char = err.char
+    shown = repr(char) if char.isprintable() else f"U+{ord(char):04X}"
+    return Diagnostic(
+        "RG101",
+        Severity.ERROR,
+        f"unexpected character {shown}",
+        place.span(1),
+        help=_CHAR_HELP.get(char, _expected(err.allowed) or None),
+    )
+
+
+def _keyword_as_name(word: str, span: Span) -> Diagnostic:
+    """RG108: a reserved word where a name is due."""
+    return Diagnostic(
+        "RG108",
+        Severity.ERROR,
+        f"'{word}' is a keyword and cannot be used as a name",
+        span,
+        help=f"choose another name, e.g. '{word}_'",
+    )
+
+
+def _catalogued(
+    code: str, err: UnexpectedInput, text: str, place: _Place, expected: str
+) -> Diagnostic:
+    """A mistake of the catalogue (the parser state of one of its examples), with notes."""
+    entry = _CATALOGUE[code]
+    notes = [expected] if expected else []
+    if code == "RG109":
+        # "expected '{', '}', a name" at the next block's keyword hid which brace was open
+        opened = _unclosed_note(text, place)
+        if opened is not None:
+            notes = [opened]
+    if place.at_end and place.cut_by:
+        notes.append(
+            f"the statement is cut short by '{place.cut_by}'; it starts at line {place.line0}"
         )
-    code = classify(err)
-    if code is not None:
-        entry = _CATALOGUE[code]
-        notes = [expected] if expected else []
-        if code == "RG109":
-            # "expected '{', '}', a name" at the next block's keyword hid which brace was open
-            local_line = line - line0 + 1
-            local_col = col - (col0 - 1 if local_line == 1 else 0)
-            opened = _unclosed_brace(text, _offset(text, local_line, local_col))
-            if opened is not None:
-                o_line, o_col, opener = opened
-                o_line += line0 - 1
-                if o_line == line0:
-                    o_col += col0 - 1
-                what = f"'{opener} {{'" if opener else "'{'"
-                notes = [
-                    f"the {what} opened at line {o_line}, column {o_col} is not closed before "
-                    f"this; add '}}' where that block ends"
-                ]
-        if where:
-            notes.append(f"the statement is cut short by '{cut_by}'; it starts at line {line0}")
-        return Diagnostic(
-            code, Severity.ERROR, entry.message, span, help=entry.help, notes=tuple(notes)
-        )
-    if at_end:
-        message = (
-            f"unexpected '{cut_by}': the statement before it (from line {line0}) is unfinished"
-            if cut_by
-            else "unexpected end of file: the last statement is unfinished"
-        )
-        return Diagnostic("RG102", Severity.ERROR, message, span, help=expected or None)
-    tok = err.token  # type: ignore[union-attr]
-    end = Span(path, line, col, line, col + len(str(tok)))
+    return Diagnostic(
+        code,
+        Severity.ERROR,
+        entry.message,
+        _token_span(err, place),
+        help=entry.help,
+        notes=tuple(notes),
+    )
+
+
+def _unclosed_note(text: str, place: _Place) -> str | None:
+    """Which brace is still open where the chunk ends (RG109), in file coordinates."""
+    local_line = place.line - place.line0 + 1
+    local_col = place.col - (place.col0 - 1 if local_line == 1 else 0)
+    opened = _unclosed_brace(text, _offset(text, local_line, local_col))
+    if opened is None:
+        return None
+    o_line, o_col, opener = opened
+    o_line += place.line0 - 1
+    if o_line == place.line0:
+        o_col += place.col0 - 1
+    what = f"'{opener} {{'" if opener else "'{'"
+    return (
+        f"the {what} opened at line {o_line}, column {o_col} is not closed before "
+        f"this; add '}}' where that block ends"
+    )
+
+
+def _unfinished(place: _Place, expected: str) -> Diagnostic:
+    """RG102: the input (or the chunk, cut by the next statement's keyword) ends too early."""
+    message = (
+        f"unexpected '{place.cut_by}': the statement before it (from line {place.line0}) is "
+        "unfinished"
+        if place.cut_by
+        else "unexpected end of file: the last statement is unfinished"
+    )
+    return Diagnostic("RG102", Severity.ERROR, message, place.span(), help=expected or None)
+
+
+def _unexpected_token(
+    err: UnexpectedInput, place: _Place, expects: set[str], expected: str
+) -> Diagnostic:
+    """RG108 for a keyword where a name is due, else RG100 naming the token."""
+    tok = err.token  # type: ignore[attr-defined]
+    end = place.span(len(str(tok)))
     if tok.type in keyword_terminals() and "NAME" in expects:
-        return Diagnostic(
-            "RG108",
-            Severity.ERROR,
-            f"'{tok}' is a keyword and cannot be used as a name",
-            end,
-            help=f"choose another name, e.g. '{tok}_'",
-        )
+        return _keyword_as_name(str(tok), end)
     return Diagnostic(
         "RG100",
         Severity.ERROR,
