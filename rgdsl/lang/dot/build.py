@@ -143,6 +143,12 @@ class Builder:
                     self.edge_symbols.setdefault(value, edge.attrs[key].span)
 
     def build_rule(self, g: Digraph) -> Rule | None:
+        """The rule of digraph ``g``, or ``None`` (with its errors reported).
+
+        Steps: check the digraph's shape (a name, ``L`` and ``R``, every node and edge on one
+        side, ids unique per side), then build the pattern, the kept and the created nodes,
+        warn of unpaired edge ids, and build the right-hand edges, in the original's orders.
+        """
         name = g.name
         if name is None:
             self.error(
@@ -152,6 +158,50 @@ class Builder:
                 "write `digraph RULE_NAME { ... }`",
             )
             return None
+        if not self._has_both_sides(g, name):
+            return None
+        l_edges = [e for e in g.edges if "L" in e.subgraphs and "R" not in e.subgraphs]
+        r_edges = [e for e in g.edges if "R" in e.subgraphs and "L" not in e.subgraphs]
+        placed = self._everything_on_one_side(g, name)
+        if not (self._ids_unique(name, l_edges, r_edges) and placed):
+            return None
+
+        nodes = list(g.nodes.values())
+        lhs = [n for n in nodes if "L" in n.subgraphs]
+        if not lhs:
+            self.error(
+                "RG167",
+                f"rule {quoted(name)}: subgraph L is empty, so the rule has nothing to match",
+                g.subgraphs["L"],
+                'put at least one node in L, e.g. `body [require_label="body"]`',
+            )
+            return None
+        lhs_index = {n.name: i for i, n in enumerate(lhs)}
+        kept = [n for n in lhs if "R" in n.subgraphs]
+        created = [n for n in nodes if "R" in n.subgraphs and "L" not in n.subgraphs]
+        rhs_index = {n.name: i for i, n in enumerate(kept + created)}
+
+        lhs_nodes, lhs_edges = self._pattern(lhs, l_edges, lhs_index)
+        kept_nodes = [self._kept_node(n, name, lhs_index[n.name]) for n in kept]
+        created_nodes = [self._created_node(n, name) for n in created]
+        l_ids = {_get(e.attrs, "id", "") for e in l_edges} - {""}
+        r_ids = {_get(e.attrs, "id", "") for e in r_edges} - {""}
+        self._warn_unpaired_ids(name, l_edges, r_edges, l_ids, r_ids)
+        rhs_edges = [self._rhs_edge(e, name, l_ids, rhs_index) for e in r_edges]
+        rhs_nodes = kept_nodes + created_nodes
+        if any(n is None for n in rhs_nodes):
+            return None
+        return Rule(
+            name,
+            lhs_nodes,
+            lhs_edges,
+            tuple(n for n in rhs_nodes if n is not None),
+            tuple(rhs_edges),
+            span=g.span,
+        )
+
+    def _has_both_sides(self, g: Digraph, name: str) -> bool:
+        """RG155: a rule needs its pattern ``L`` and its replacement ``R``."""
         ok = True
         for sub in ("L", "R"):
             if sub not in g.subgraphs:
@@ -163,8 +213,11 @@ class Builder:
                     f"{'pattern' if sub == 'L' else 'replacement'})",
                 )
                 ok = False
-        if not ok:
-            return None
+        return ok
+
+    def _everything_on_one_side(self, g: Digraph, name: str) -> bool:
+        """RG156/RG157: every node in L or R, every edge in exactly one of them."""
+        ok = True
         for node in g.nodes.values():
             if not ({"L", "R"} & node.subgraphs):
                 self.error(
@@ -194,8 +247,11 @@ class Builder:
                     "move it inside `subgraph L` or `subgraph R`",
                 )
                 ok = False
-        l_edges = [e for e in g.edges if "L" in e.subgraphs and "R" not in e.subgraphs]
-        r_edges = [e for e in g.edges if "R" in e.subgraphs and "L" not in e.subgraphs]
+        return ok
+
+    def _ids_unique(self, name: str, l_edges: list[Edge], r_edges: list[Edge]) -> bool:
+        """RG158: an edge id names one edge per side."""
+        ok = True
         for side, edges in (("L", l_edges), ("R", r_edges)):
             seen: dict[str, Edge] = {}
             for e in edges:
@@ -213,30 +269,18 @@ class Builder:
                     )
                     ok = False
                 seen[eid] = e
-        if not ok:
-            return None
+        return ok
 
-        nodes = list(g.nodes.values())
-        lhs = [n for n in nodes if "L" in n.subgraphs]
-        if not lhs:
-            self.error(
-                "RG167",
-                f"rule {quoted(name)}: subgraph L is empty, so the rule has nothing to match",
-                g.subgraphs["L"],
-                'put at least one node in L, e.g. `body [require_label="body"]`',
-            )
-            return None
-        lhs_index = {n.name: i for i, n in enumerate(lhs)}
-        kept = [n for n in lhs if "R" in n.subgraphs]
-        created = [n for n in nodes if "R" in n.subgraphs and "L" not in n.subgraphs]
-        rhs = kept + created
-        rhs_index = {n.name: i for i, n in enumerate(rhs)}
-
-        lhs_nodes = tuple(
+    @staticmethod
+    def _pattern(
+        lhs: list[Node], l_edges: list[Edge], lhs_index: dict[str, int]
+    ) -> tuple[tuple[PatternNode, ...], tuple[PatternEdge, ...]]:
+        """The left-hand side: L's nodes in node order, its edges in statement order."""
+        nodes = tuple(
             PatternNode(n.name, _get(n.attrs, "require_label", "") or None, span=n.span)
             for n in lhs
         )
-        lhs_edges = tuple(
+        edges = tuple(
             PatternEdge(
                 lhs_index[e.tail],
                 lhs_index[e.head],
@@ -246,51 +290,65 @@ class Builder:
             )
             for e in l_edges
         )
-        rhs_nodes: list[RhsNode] = []
-        for n in kept:
-            label: NodeLabel | None = None
-            has_require = bool(_get(n.attrs, "require_label", ""))
-            if has_require or "shape" in n.attrs:
-                label = self.node_label(n, name)
-                if label is None:
-                    self.error(
-                        "RG161",
-                        f"rule {quoted(name)}: kept node {quoted(n.name)} requires a label "
-                        "but gets no new label or shape; the original would erase its "
-                        "label, which rgdsl cannot express",
-                        n.span,
-                        'add label="..." (the same label to keep it) or a shape',
-                    )
-                    ok = False
-            if not has_require:
-                changed = [k for k in n.attrs if k not in ("require_label",)]
-                if changed:
-                    self.warn(
-                        "RG162",
-                        f"rule {quoted(name)}: kept node {quoted(n.name)} gets attributes "
-                        f"({', '.join(changed)}) without a require_label; the original "
-                        "merges only non-default attributes into whatever host node "
-                        "matched, so the imported rule may differ on non-default hosts",
-                        n.attrs[changed[0]].span,
-                        "add require_label to the node in L",
-                    )
-                    if label is None:
-                        label = self.node_label(n, name)
-            rhs_nodes.append(RhsNode(n.name, lhs_index[n.name], label, span=n.span))
-        for n in created:
+        return nodes, edges
+
+    def _kept_node(self, n: Node, name: str, index: int) -> RhsNode | None:
+        """A node in L and R: retyped to its full label when it has a require_label or a
+        shape (RG161 when that leaves no label), else left alone (RG162 if it gets
+        attributes anyway); ``None`` on error."""
+        label: NodeLabel | None = None
+        ok = True
+        has_require = bool(_get(n.attrs, "require_label", ""))
+        if has_require or "shape" in n.attrs:
             label = self.node_label(n, name)
             if label is None:
                 self.error(
                     "RG161",
-                    f"rule {quoted(name)}: created node {quoted(n.name)} has no label and no shape",
+                    f"rule {quoted(name)}: kept node {quoted(n.name)} requires a label "
+                    "but gets no new label or shape; the original would erase its "
+                    "label, which rgdsl cannot express",
                     n.span,
-                    'give it label="SYMBOL" or a shape',
+                    'add label="..." (the same label to keep it) or a shape',
                 )
                 ok = False
-            rhs_nodes.append(RhsNode(n.name, None, label, span=n.span))
+        if not has_require:
+            changed = [k for k in n.attrs if k not in ("require_label",)]
+            if changed:
+                self.warn(
+                    "RG162",
+                    f"rule {quoted(name)}: kept node {quoted(n.name)} gets attributes "
+                    f"({', '.join(changed)}) without a require_label; the original "
+                    "merges only non-default attributes into whatever host node "
+                    "matched, so the imported rule may differ on non-default hosts",
+                    n.attrs[changed[0]].span,
+                    "add require_label to the node in L",
+                )
+                if label is None:
+                    label = self.node_label(n, name)
+        return RhsNode(n.name, index, label, span=n.span) if ok else None
 
-        l_ids = {_get(e.attrs, "id", "") for e in l_edges} - {""}
-        r_ids = {_get(e.attrs, "id", "") for e in r_edges} - {""}
+    def _created_node(self, n: Node, name: str) -> RhsNode | None:
+        """A node only in R: it needs a label or a shape (RG161); ``None`` on error."""
+        label = self.node_label(n, name)
+        if label is None:
+            self.error(
+                "RG161",
+                f"rule {quoted(name)}: created node {quoted(n.name)} has no label and no shape",
+                n.span,
+                'give it label="SYMBOL" or a shape',
+            )
+            return None
+        return RhsNode(n.name, None, label, span=n.span)
+
+    def _warn_unpaired_ids(
+        self,
+        name: str,
+        l_edges: list[Edge],
+        r_edges: list[Edge],
+        l_ids: set[str],
+        r_ids: set[str],
+    ) -> None:
+        """RG166: an id on one side only pairs with nothing."""
         for side, edges, other in (("L", l_edges, r_ids), ("R", r_edges, l_ids)):
             for e in edges:
                 eid = _get(e.attrs, "id", "")
@@ -303,26 +361,23 @@ class Builder:
                         e.attrs["id"].span,
                         "give the L edge and the R edge the same id to preserve the host edges",
                     )
-        rhs_edges: list[RhsEdge] = []
-        for e in r_edges:
-            eid = _get(e.attrs, "id", "") or None
-            if eid is not None and eid in l_ids:
-                extra = [k for k in e.attrs if k != "id"]
-                if extra:
-                    self.warn(
-                        "RG163",
-                        f"rule {quoted(name)}: attributes ({', '.join(extra)}) of "
-                        f"preserved edge {quoted(eid)} are ignored: the matched host edges keep "
-                        "their own",
-                        e.attrs[extra[0]].span,
-                    )
-                edge_label: EdgeLabel | None = None
-            else:
-                edge_label = self.edge_label(e, name)
-                eid = None  # an unpaired R id names nothing (RG166 above): a plain created edge
-            rhs_edges.append(
-                RhsEdge(rhs_index[e.tail], rhs_index[e.head], edge_label, eid, span=e.span)
-            )
-        if not ok:
-            return None
-        return Rule(name, lhs_nodes, lhs_edges, tuple(rhs_nodes), tuple(rhs_edges), span=g.span)
+
+    def _rhs_edge(self, e: Edge, name: str, l_ids: set[str], rhs_index: dict[str, int]) -> RhsEdge:
+        """An R edge: preserving its L partner's host edges (RG163 if it carries attributes),
+        or created with its own label."""
+        eid = _get(e.attrs, "id", "") or None
+        if eid is not None and eid in l_ids:
+            extra = [k for k in e.attrs if k != "id"]
+            if extra:
+                self.warn(
+                    "RG163",
+                    f"rule {quoted(name)}: attributes ({', '.join(extra)}) of "
+                    f"preserved edge {quoted(eid)} are ignored: the matched host edges keep "
+                    "their own",
+                    e.attrs[extra[0]].span,
+                )
+            edge_label: EdgeLabel | None = None
+        else:
+            edge_label = self.edge_label(e, name)
+            eid = None  # an unpaired R id names nothing (RG166 above): a plain created edge
+        return RhsEdge(rhs_index[e.tail], rhs_index[e.head], edge_label, eid, span=e.span)
