@@ -1,4 +1,5 @@
-"""Applying a rule at a match: the original's rewriting, with its exact ordering (§1.6).
+"""Applying a rule at a match: the original's rewriting and its exact ordering
+(docs/compatibility.md §1.6).
 
 The result lists
 
