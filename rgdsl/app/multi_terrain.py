@@ -134,7 +134,7 @@ def extend_store(
     so far are committed; running again continues."""
     from concurrent.futures.process import BrokenProcessPool
 
-    from rgdsl.app.search_job import search_executor, threads_per_evaluation
+    from rgdsl.app.execution import search_executor, threads_per_evaluation
     from rgdsl.search import GrammarSpace, replay
     from rgdsl.search.executors import WorkerDied
     from rgdsl.store import Store, TerrainResult

@@ -21,7 +21,6 @@ Two policies live here because they decide which stored results a run may reuse:
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from datetime import UTC, datetime
@@ -29,9 +28,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rgdsl.app.evaluator import SimEvaluator
+from rgdsl.app.execution import cores, search_executor, threads_per_evaluation
 from rgdsl.app.grammars import load_grammar_arg
 from rgdsl.app.multi_terrain import search_evaluator
-from rgdsl.diag import ConfigError
 
 if TYPE_CHECKING:
     from rgdsl.derive.grammar import Grammar
@@ -236,43 +235,6 @@ def schedule_length(
         if isinstance(started, int):
             return {**values, "num_iterations": started}
     return {**values, "num_iterations": iterations}
-
-
-def cores() -> int:
-    """Cores this process may run on (its affinity: a container's or a batch job's share)."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
-
-
-def threads_per_evaluation(executor: str, jobs: int, threads: int | None) -> int:
-    """MuJoCo threads per evaluation, such that ``jobs`` evaluations at once never need more
-    cores than the node has: locally all ``jobs`` share this machine (default ``cores //
-    jobs``); on Ray each task asks the scheduler for its threads' CPUs (default 1)."""
-    if executor != "process":
-        return threads or 1
-    have = cores()
-    if threads is None:
-        threads = max(1, have // jobs)
-    if jobs * threads > have:
-        raise ConfigError(
-            f"-j {jobs} evaluations of {threads} MuJoCo thread(s) each need {jobs * threads} "
-            f"cores; this machine has {have}. Use -j {max(1, have // threads)} (or fewer "
-            f"--threads), or --executor ray to spread the evaluations over a cluster."
-        )
-    return threads
-
-
-def search_executor(kind: str, jobs: int, threads: int, eval_timeout: float | None) -> Any:
-    """The executor plug-in ``kind`` for ``jobs`` evaluations of ``threads`` cores at once.
-    With a time limit, even one job runs in a worker process: only another process can stop
-    an evaluation that hangs."""
-    from rgdsl.search.executors import ProcessPool, make_executor
-
-    if kind == "process" and jobs == 1 and eval_timeout is not None:
-        return ProcessPool(1)
-    return make_executor(kind, jobs, cpus_per_task=threads)
 
 
 def _version() -> str:
