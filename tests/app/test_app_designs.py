@@ -9,8 +9,8 @@ import pytest
 
 from rgdsl.app.designs import build_derivation, design_arg, parse_indices, parse_rules
 from rgdsl.derive import Step, replay
-from rgdsl.derive.hashing import canonical_hash
 from rgdsl.derive.designfile import save_design
+from rgdsl.derive.hashing import canonical_hash
 from rgdsl.diag import ConfigError, DesignFileError
 from rgdsl.lang import load_grammar
 

@@ -55,5 +55,5 @@ def test_a_partial_design_file_is_an_error_naming_the_file(tmp_path: Path) -> No
     grammar = load_grammar("standard")
     path = tmp_path / "partial.json"
     save_design(path, grammar, replay_indices(grammar, FROZEN_LAKE[:3]))
-    with pytest.raises(DesignFileError, match="partial.json"):
+    with pytest.raises(DesignFileError, match=r"partial\.json"):
         load_robot(path)
