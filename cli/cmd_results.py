@@ -174,23 +174,9 @@ def _import(
     from rgdsl.cli.paths import check_output
 
     check_output(output, "-o")
-    from rgdsl.app.grammars import load_grammar_arg
-    from rgdsl.store import SearchMeta, Store
-    from rgdsl.store.csv_io import import_csv
+    from rgdsl.app.log_import import import_logs
 
-    g = load_grammar_arg(grammar)
-    meta = SearchMeta(
-        grammar_name=g.name,
-        grammar_hash=g.content_hash,
-        grammar_text=g.source_text or "",
-        terrain=terrain,
-        evaluator_config={"imported_from": [str(Path(p).name) for p in paths]},
-        search_config={},
-        backend=algo,
-        seed=0,
-    )
-    with Store.create(output, meta) as store:
-        report = import_csv(paths, g, store)
+    report = import_logs(paths, grammar, output, terrain=terrain, algo=algo)
     for problem in report.problems:
         click.echo(f"skipped {problem}", err=True)
     click.echo(

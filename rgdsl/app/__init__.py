@@ -9,7 +9,8 @@ once, so a script and the command line cannot disagree: which file a grammar arg
 (:mod:`~rgdsl.app.evaluator`), how a search job is assembled and resumed
 (:mod:`~rgdsl.app.search_job`, several terrains: :mod:`~rgdsl.app.multi_terrain`), which
 counting method answers (:mod:`~rgdsl.app.counting`), how a store's designs rank
-(:mod:`~rgdsl.app.ranking`) and what a result's replay shows (:mod:`~rgdsl.app.replays`).
+(:mod:`~rgdsl.app.ranking`), what a result's replay shows (:mod:`~rgdsl.app.replays`) and
+how the original's logs become a store (:mod:`~rgdsl.app.log_import`).
 The one robot loader sits lower, in :mod:`rgdsl.robot.load`, because the evaluator and the
 environments need it too.
 
