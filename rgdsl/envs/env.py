@@ -3,8 +3,8 @@
 Each :meth:`RobotEnv.step` applies the action (one joint target per hinge, in DOF order, not
 clipped, as in the original) for ``control_interval`` sim steps of 1/240 s and returns the
 *mean* per-sim-step reward of :func:`~rgdsl.envs.reward.forward_reward` over them, so the
-mean reward over an episode equals the original's evaluation result (§4.1: mean over 2048 sim
-steps with 16-step control and 128 control steps).
+mean reward over an episode equals the original's evaluation result (docs/compatibility.md
+§4.1: mean over 2048 sim steps with 16-step control and 128 control steps).
 
 Observations (``collections.OrderedDict`` of float64 arrays):
 ``joint_pos`` (nu,), ``joint_vel`` (nu,), ``base_pos`` (3,) world position of the root link's

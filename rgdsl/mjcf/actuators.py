@@ -1,4 +1,5 @@
-"""Actuators: MuJoCo servos that behave like the original's Bullet joint motors (§2.4).
+"""Actuators: MuJoCo servos that behave like the original's Bullet joint motors
+(docs/compatibility.md §2.4).
 
 The original drives every hinge with Bullet's multibody motor, a *velocity-level constraint*
 (:mod:`rgdsl.mjcf.motor_reference` spells it out): each step it asks for the joint velocity

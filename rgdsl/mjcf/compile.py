@@ -2,9 +2,9 @@
 
 :func:`compile_model` is the one entry point the evaluator needs: robot (+ terrain) → a
 validated ``MjModel`` at the start pose. A design whose links interpenetrate at the start pose
-is *invalid* (the original rejects it in ``presimulate``, §3): :func:`check_self_collision`
-lists the colliding link pairs, :func:`check_design` returns an :class:`InvalidDesign` (or
-``None``) without raising, and :func:`compile_model` raises it.
+is *invalid* (the original rejects it in ``presimulate``, docs/compatibility.md §3):
+:func:`check_self_collision` lists the colliding link pairs, :func:`check_design` returns an
+:class:`InvalidDesign` (or ``None``) without raising, and :func:`compile_model` raises it.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Start pose: the robot's front at x = 0 and its lowest point on the ground (§3, presimulate).
+"""Start pose: the robot's front at x = 0 and its lowest point on the ground
+(docs/compatibility.md §3, the original's ``presimulate``).
 
 The original reads the world AABB of every link after one step in an empty world and shifts
 the robot by (−upper.x, −lower.y, 0) (y up). Bullet's capsule AABB is loose: the rotated box

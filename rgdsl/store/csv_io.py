@@ -1,4 +1,5 @@
-"""CSV exchange with the original's search logs (``mcts_<timestamp>.csv``, §6.1).
+"""CSV exchange with the original's search logs (``mcts_<timestamp>.csv``,
+docs/compatibility.md §6.1).
 
 The original writes one row per evaluation with the columns ``iteration, rule_seq, opt_seed,
 result``; ``rule_seq`` is a Python list of rule indices (``"[0, 7, 1, 13]"``), applied each at

@@ -1,4 +1,5 @@
-"""Graph Heuristic Search: the paper's Algorithm 2 as the original code runs it (§6.5).
+"""Graph Heuristic Search: the paper's Algorithm 2 as the original code runs it
+(docs/compatibility.md §6.5).
 
 One iteration ``i`` of ``N`` (``num_iterations``):
 
