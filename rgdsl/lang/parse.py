@@ -10,7 +10,8 @@ Error recovery
 --------------
 A valid file is parsed in one go. When that fails, the file is cut into *chunks* at the
 keywords that can only start a top-level statement (``rule``, ``node``, ``link`` at brace
-depth 0, ...) and each chunk is parsed on its own, so each broken statement reports its own
+depth 0, ...; :func:`rgdsl.lang.statements.statement_starts`, the splitter the language
+server uses too) and each chunk is parsed on its own, so each broken statement reports its own
 first error and a broken rule cannot hide the errors of the rules after it. A chunk that ends
 in the middle of a statement is reported at the keyword that cut it ("the previous statement
 is unfinished"). Positions are mapped back to the whole file; lark's end-of-input errors
@@ -19,7 +20,6 @@ is unfinished"). Positions are mapped back to the whole file; lark's end-of-inpu
 
 from __future__ import annotations
 
-import re
 import threading
 from functools import lru_cache
 from typing import Any
@@ -29,12 +29,8 @@ from lark import Lark, Token, Transformer, UnexpectedInput
 from rgdsl.diag import Diagnostic, Severity, Span
 from rgdsl.lang import ast
 from rgdsl.lang.parser_cache import open_parser
-from rgdsl.lang.syntax import (
-    PARSER_OPTIONS,
-    contextual_keywords,
-    get_parser,
-    statement_keywords,
-)
+from rgdsl.lang.statements import TOKEN, statement_starts
+from rgdsl.lang.syntax import PARSER_OPTIONS, get_parser
 from rgdsl.lang.syntax_errors import describe_syntax_error
 
 __all__ = [
@@ -266,42 +262,6 @@ class _ToAst(Transformer):
 # Multi-error recovery
 # --------------------------------------------------------------------------------------------
 
-#: After these tokens a word is a name, even a contextual keyword (``terminal node link``).
-_EXPECTS_NAME = frozenset(
-    {"terminal", "node", "edge", ":", "=>", ",", "from", "start", "grammar", "rule", "as"}
-)
-_SCAN = re.compile(r"#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|->|=>|[{}\[\]:,]|[^\sA-Za-z_#]+")
-
-
-def _chunk_starts(text: str) -> list[int]:
-    """Offsets where top-level statements probably start (always including 0)."""
-    starters = statement_keywords()  # a boundary before each, at any brace depth
-    contextual = contextual_keywords()  # `link`/`joint`: at depth 0 where no name is expected
-    starts = [0]
-    depth = 0
-    prev = ""
-    expects_name = False  # does the previous token call for a name (so `link` is a name)?
-    for m in _SCAN.finditer(text):
-        tok = m.group()
-        if tok.startswith("#"):
-            continue
-        split = False
-        if tok in contextual:
-            split = depth == 0 and not expects_name
-        elif tok in starters:  # `node`/`edge` right after `terminal` continue it
-            split = not (tok in ("node", "edge") and prev == "terminal")
-        expects_name = tok in _EXPECTS_NAME or (tok in contextual and split)
-        if split:
-            depth = 0
-            if m.start() > starts[-1]:
-                starts.append(m.start())
-        elif tok in ("{", "["):
-            depth += 1
-        elif tok in ("}", "]"):
-            depth = max(0, depth - 1)
-        prev = tok
-    return starts
-
 
 def _ends_unfinished(err: UnexpectedInput) -> bool:
     """Did parsing stop at the end of the chunk (an unfinished statement)?"""
@@ -327,7 +287,7 @@ def _chunk_error(chunk: str) -> UnexpectedInput | None:
 def _collect_errors(text: str, path: str) -> list[Diagnostic]:
     """One diagnostic per chunk that fails to parse (see the module docstring)."""
     parser = get_parser()
-    starts = _chunk_starts(text)
+    starts = statement_starts(text)
     bounds = list(zip(starts, [*starts[1:], len(text)], strict=True))
     diags: list[Diagnostic] = []
     line0, col0, at = 1, 1, 0
@@ -349,7 +309,7 @@ def _collect_errors(text: str, path: str) -> list[Diagnostic]:
             previous_unfinished = _ends_unfinished(err)
             next_word = None
             if index + 1 < len(bounds):
-                m = _SCAN.match(text, end)
+                m = TOKEN.match(text, end)
                 next_word = m.group() if m else None
             diags.append(
                 describe_syntax_error(

@@ -27,11 +27,11 @@ from dataclasses import dataclass
 from lark import UnexpectedInput
 from lsprotocol import types
 
+from rgdsl.lang.statements import EXPECTS_NAME
 from rgdsl.lang.syntax import get_parser, keyword_terminals, statement_keywords
 from rgdsl.lang.values import EDGE_ONLY_ATTRS, JOINT_ATTRS, LINK_ATTRS, AttrSpec, units_of
 from rgdsl.lsp.describe import attr_schema, spec_text
 from rgdsl.lsp.index import Index
-from rgdsl.lsp.statements import EXPECTS_NAME
 
 __all__ = ["complete"]
 

@@ -2,7 +2,7 @@
 
 A ``.rg`` file is a sequence of independent top-level statements (``start: item*``), so its
 syntax tree is the concatenation of its statements' trees. Each statement
-(:func:`~rgdsl.lsp.salvage.statement_starts`) is parsed on its own, once per text, and its
+(:func:`~rgdsl.lang.statements.statement_starts`) is parsed on its own, once per text, and its
 tree is moved to where it stands in the file; a keystroke then reparses one statement
 instead of 2,000 lines. The tree equals the one the whole-file parse gives, spans included
 (``tests/lsp/test_incremental.py`` checks this on every grammar of the test corpus).
@@ -26,7 +26,7 @@ from typing import Any
 from rgdsl.diag import Span
 from rgdsl.lang import ast
 from rgdsl.lang.parse import MAX_SOURCE_BYTES, parse_text
-from rgdsl.lsp.statements import statement_starts
+from rgdsl.lang.statements import statement_starts
 
 __all__ = ["ParseCache", "parse_incremental", "salvage"]
 
