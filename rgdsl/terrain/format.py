@@ -24,7 +24,7 @@ import tomllib
 from typing import Any
 
 from rgdsl.diag import Diagnostic, Severity, Span, TerrainError
-from rgdsl.terrain.generators import generate_boxes
+from rgdsl.terrain.generators import GENERATORS, generate_boxes
 from rgdsl.terrain.model import DEFAULT_COLOR, Box, Terrain
 
 __all__ = [
@@ -122,7 +122,6 @@ SCHEMA: dict[str, dict[str, tuple[str, Any, str]]] = {
     },
 }
 
-GENERATORS: tuple[str, ...] = ("ridges", "gaps", "steps", "slalom")
 _ARRAY_TABLES = {"box"}
 
 CODE_SYNTAX = "RG501"

@@ -9,13 +9,14 @@ the original's seed-0 coordinates.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from rgdsl.terrain.model import Box
 
-__all__ = ["generate_boxes"]
+__all__ = ["GENERATORS", "generate_boxes"]
 
 
 def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
@@ -28,7 +29,7 @@ def generate_boxes(top: dict[str, Any], sections: dict[str, Any]) -> list[Box]:
     ]
     # Generated boxes are drawn a shade darker than the plain ones so they stand out.
     shade = (color[0] * 0.8, color[1] * 0.8, color[2] * 0.8, color[3])
-    for name, make in _GENERATORS.items():
+    for name, make in GENERATORS.items():
         if name in sections:
             boxes.extend(make(sections[name], seed, shade))
     return boxes
@@ -119,4 +120,11 @@ def _slalom(p: dict[str, Any], seed: int, color: tuple) -> list[Box]:
     return out
 
 
-_GENERATORS = {"ridges": _ridges, "gaps": _gaps, "steps": _steps, "slalom": _slalom}
+#: The generator sections of a terrain file and what each makes, in the order their boxes are
+#: added. The one list of generators: the file format's validation reads its names from here.
+GENERATORS: dict[str, Callable[[dict[str, Any], int, tuple], list[Box]]] = {
+    "ridges": _ridges,
+    "gaps": _gaps,
+    "steps": _steps,
+    "slalom": _slalom,
+}
