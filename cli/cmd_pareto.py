@@ -36,6 +36,7 @@ from rgdsl.diag import ConfigError
 
 __all__ = ["pareto"]
 
+
 def _is_store(arg: str) -> bool:
     """A store is any existing file that is not a grammar source (``.rg``, ``.dot``), so a
     damaged store is reported as one rather than as a grammar that does not compile."""

@@ -935,7 +935,7 @@ def _show(value: Any) -> str:
 
 
 def _wrap(path: Path, err: sqlite3.DatabaseError | UnicodeDecodeError) -> StoreError:
-    text = str(err)
+    text = " ".join(str(err).split())  # SQLite's text may quote damaged bytes, newlines too
     if isinstance(err, UnicodeDecodeError) or "decode to UTF-8" in text:
         column = re.search(r"column '(\w+)'", text)
         where = f" (in column {column.group(1)!r})" if column else ""
