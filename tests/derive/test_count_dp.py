@@ -30,6 +30,12 @@ def dp(grammar, n: int):
     return count_designs_dp(grammar, n, verify_steps=0)
 
 
+def unbounded_state_search(grammar, n: int):
+    # The reference the slow checks compare with must run to the end: its default limit of
+    # stored states (DEFAULT_MAX_STATES) guards `rgc count`, and headtail needs more at 9 steps.
+    return count_designs(grammar, n, max_states=None)
+
+
 @pytest.mark.parametrize("name", SHIPPED)
 @pytest.mark.parametrize("n", range(0, 8))
 def test_shipped_counts_equal_the_state_search(name: str, n: int) -> None:
@@ -214,14 +220,14 @@ def test_negative_budget_is_refused() -> None:
 @pytest.mark.parametrize("n", [8, 9, 10])
 def test_shipped_counts_equal_the_state_search_slow(name: str, n: int) -> None:
     grammar = shipped(name)
-    assert dp(grammar, n).by_steps == count_designs(grammar, n).by_steps
+    assert dp(grammar, n).by_steps == unbounded_state_search(grammar, n).by_steps
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("n", range(9, 12))
 def test_mixed_costs_equal_the_state_search_slow(n: int) -> None:
     grammar = grammar_from(MIXED)
-    assert dp(grammar, n).by_steps == count_designs(grammar, n).by_steps
+    assert dp(grammar, n).by_steps == unbounded_state_search(grammar, n).by_steps
 
 
 @pytest.mark.parametrize(
