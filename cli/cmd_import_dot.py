@@ -4,7 +4,8 @@ The DOT file is imported (every problem reported as ``file:line:col: error[RGxxx
 the compiled grammar printed back as canonical ``.rg`` text, to stdout or to ``-o OUT.rg``.
 Warnings (an ignored attribute, a rule whose semantics may differ) go to stderr and do not
 change the exit code; any error exits 1 and writes nothing. The printed text is compiled
-again and must give the imported grammar back before anything is written.
+again and must give the imported grammar back before anything is written
+(:func:`rgdsl.lang.dot.to_rg.dot_grammar_to_rg`).
 """
 
 from __future__ import annotations
@@ -14,10 +15,9 @@ from pathlib import Path
 
 import click
 
-from rgdsl.derive.grammar import Grammar
 from rgdsl.diag import GrammarError
-from rgdsl.lang import compile_source, dot
-from rgdsl.lang.printer import grammar_to_rg
+from rgdsl.lang import dot
+from rgdsl.lang.dot.to_rg import dot_grammar_to_rg
 
 
 @click.command("import-dot")
@@ -54,38 +54,20 @@ def import_dot_cmd(
         errors = sum(1 for d in diagnostics if d.is_error)
         click.echo(f"{dot_file}: {errors} error(s); nothing written", err=True)
         sys.exit(1)
-    source = grammar_to_rg(
-        grammar,
-        comment=f"Imported from {dot_file.name} (original RoboGrammar DOT) by rgc import-dot.\n"
-        "rN: the rule's index in the original's rule sequences.",
-        rule_indices=True,
-    )
-    too_large = dot.printed_size_error(source, str(dot_file))
-    if too_large is not None:
-        click.echo(str(too_large), err=True)
+    try:
+        source = dot_grammar_to_rg(grammar, str(dot_file))
+    except GrammarError as error:
+        shown = [str(d) for d in error.diagnostics]
+        for line in shown:
+            click.echo(line, err=True)
+        if str(error) not in shown:
+            click.echo(str(error), err=True)
         sys.exit(1)
-    _verify(source, grammar, dot_file)
     if output is None:
         click.echo(source, nl=False)
     else:
         write_text(output, source, "-o")
         click.echo(f"wrote {output} ({len(grammar.rules)} rules)", err=True)
-
-
-def _verify(source: str, grammar: Grammar, dot_file: Path) -> None:
-    """Refuse to emit text that would not compile back to the imported grammar.
-
-    This guards against a printer bug silently changing a grammar (the same safety net
-    ``rgc fmt`` has); it costs one compile of a few kilobytes.
-    """
-    again, diagnostics = compile_source(source, path=f"<.rg printed from {dot_file}>")
-    if again != grammar:
-        for diagnostic in diagnostics:
-            click.echo(str(diagnostic), err=True)
-        raise GrammarError(
-            f"{dot_file}: internal error: the printed .rg source does not compile back to the "
-            "imported grammar; nothing written. Please report this with the DOT file."
-        )
 
 
 #: The name cli/main.py's COMMANDS table looks up.
