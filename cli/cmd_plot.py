@@ -12,18 +12,6 @@ from pathlib import Path
 import click
 
 
-def cumulative_best(rewards: list[tuple[int, float | None]]) -> tuple[list[int], list[float]]:
-    """``(iterations, running max)`` over valid rewards, one point per valid evaluation."""
-    xs, ys, best = [], [], None
-    for iteration, reward in rewards:
-        if reward is None:
-            continue
-        best = reward if best is None else max(best, reward)
-        xs.append(iteration)
-        ys.append(best)
-    return xs, ys
-
-
 @click.command("plot")
 @click.argument("stores", nargs=-1, required=True, type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
@@ -54,6 +42,7 @@ def plot(stores: tuple[Path, ...], output: Path) -> None:
         )
 
     from rgdsl.store import Store
+    from rgdsl.store.curves import running_best
 
     runs = []
     for path in stores:
@@ -68,7 +57,7 @@ def plot(stores: tuple[Path, ...], output: Path) -> None:
     fig, axes = plt.subplots(1, ncols, figsize=(6.5 * ncols, 4.5), squeeze=False)
     ax = axes[0, 0]
     for label, rewards, _ in runs:
-        xs, ys = cumulative_best(rewards)
+        xs, ys = running_best(rewards)
         ax.step(xs, ys, where="post", label=label)
     ax.set_xlabel("iteration")
     ax.set_ylabel("cumulative max reward")

@@ -10,22 +10,15 @@ import io
 from collections.abc import Mapping, Sequence
 
 from rgdsl.store import EvaluationRecord, TrainingRecord
+from rgdsl.store.curves import running_best
 
 __all__ = ["cumulative_best", "learning_curves_png", "reward_curve_png"]
 
 
 def cumulative_best(records: Sequence[EvaluationRecord]) -> tuple[list[int], list[float]]:
     """``(evaluation index, best valid reward so far)``, one point per valid evaluation."""
-    xs: list[int] = []
-    ys: list[float] = []
-    best: float | None = None
-    for r in sorted(records, key=lambda r: r.eval_index):
-        if r.reward is None:
-            continue
-        best = r.reward if best is None else max(best, r.reward)
-        xs.append(r.eval_index)
-        ys.append(best)
-    return xs, ys
+    ordered = sorted(records, key=lambda r: r.eval_index)
+    return running_best((r.eval_index, r.reward) for r in ordered)
 
 
 def _figure(width: float, height: float):
