@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
-from rgdsl.cli.options import SEED, STEPS
+from rgdsl.cli.options import STEPS, seed_option
 
 from rgdsl.app.designs import build_derivation
 from rgdsl.app.grammars import load_grammar_arg
@@ -56,7 +56,7 @@ def summary_lines(G: nx.MultiDiGraph, derivation: Derivation) -> list[str]:
 @click.option("--rules", default=None, help="Rule names, comma-separated (NAME or NAME@MATCH).")
 @click.option("--indices", default=None, help="Original-style rule indices, e.g. 0,7,6,3.")
 @click.option("--random", "random_", is_flag=True, help="A random derivation (see --seed).")
-@click.option("--seed", type=SEED, default=0, show_default=True, help="Seed for --random.")
+@seed_option("Seed for --random.")
 @click.option("--max-steps", type=STEPS, default=None, help="Step limit (default: the grammar's).")
 @click.option(
     "-o",

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import click
 from rgdsl.cli.options import (
-    SEED,
     WORKERS,
     actuator_option,
     profile_option,
+    seed_option,
     sets_option,
     terrain_option,
     threads_option,
@@ -31,7 +31,7 @@ from rgdsl.diag import ConfigError
 @click.option("--rules", default=None, help="Derivation as rule names: a,b,c.")
 @click.option("--indices", default=None, help="Derivation as the original's rule indices.")
 @terrain_option
-@click.option("--seed", type=SEED, default=0, show_default=True, help="Controller seed.")
+@seed_option("Controller seed.")
 @threads_option("MuJoCo threads (default: every CPU); the result does not depend on it.")
 @click.option(
     "-j",

@@ -23,12 +23,12 @@ from typing import Any
 
 import click
 from rgdsl.cli.options import (
-    SEED,
     STEPS,
     WORKERS,
     actuator_option,
     execution_options,
     profile_option,
+    seed_option,
     sets_option,
 )
 
@@ -66,7 +66,7 @@ def _is_store(arg: str) -> bool:
     show_default=True,
     help="Search backend (random favours no terrain; mcts and ghs learn from their mean).",
 )
-@click.option("--seed", type=SEED, default=0, show_default=True)
+@seed_option("Search seed (each evaluation's seed derives from it).")
 @click.option("-j", "--jobs", type=WORKERS, default=1, show_default=True)
 @profile_option("MPPI profile of every evaluation.")
 @sets_option

@@ -16,12 +16,12 @@ from typing import Any
 
 import click
 from rgdsl.cli.options import (
-    SEED,
     STEPS,
     WORKERS,
     actuator_option,
     execution_options,
     profile_option,
+    seed_option,
     sets_option,
 )
 
@@ -61,7 +61,7 @@ DEFAULT_ALGOS = ("ghs", "mcts", "random")
     required=True,
     help="Iterations to run (random/MCTS: valid results; GHS: evaluations).",
 )
-@click.option("--seed", type=SEED, default=0, show_default=True)
+@seed_option("Search seed (each evaluation's seed derives from it).")
 @click.option(
     "-j",
     "--jobs",

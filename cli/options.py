@@ -13,6 +13,7 @@ from typing import Any, TypeVar
 import click
 
 from rgdsl.lang.lower import MAX_STEPS_LIMIT
+from rgdsl.mjcf.actuators import ACTUATOR_MODELS
 
 __all__ = [
     "MAX_SEED",
@@ -24,6 +25,7 @@ __all__ = [
     "compose",
     "execution_options",
     "profile_option",
+    "seed_option",
     "sets_option",
     "terrain_option",
     "threads_option",
@@ -51,13 +53,18 @@ WORKERS = click.IntRange(1, 1024)
 #: store's identity), declared once for ``rgc eval`` and ``rgc search``.
 actuator_option = click.option(
     "--actuator",
-    type=click.Choice(["bullet", "servo", "constraint", "clutch"]),
+    type=click.Choice(list(ACTUATOR_MODELS)),
     default="bullet",
     show_default=True,
     help="Joint motors: bullet (the original's motor law), servo (fixed-gain servo), "
     "constraint or clutch (the law as a constraint solved with the contacts; "
     "docs/fidelity.md).",
 )
+
+
+def seed_option(help: str | None = None) -> Callable[[F], F]:
+    """``--seed``: 0 to :data:`MAX_SEED`, default 0; what it seeds is the command's ``help``."""
+    return click.option("--seed", type=SEED, default=0, show_default=True, help=help)
 
 
 def profile_option(help: str) -> Callable[[F], F]:

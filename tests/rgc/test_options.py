@@ -108,3 +108,22 @@ def test_set_and_option_read_text_with_one_reader() -> None:
     assert _parse_text("flag", "False", bool) is False
     with pytest.raises(ConfigError, match="MPPI config field 'flag' must be true or false"):
         _parse_text("flag", "maybe", bool)
+
+
+def test_every_command_with_actuator_offers_every_actuator_model() -> None:
+    from rgdsl.cli.options import actuator_option
+
+    from rgdsl.mjcf.actuators import ACTUATOR_MODELS
+
+    @actuator_option
+    def probe(actuator: str) -> None: ...
+
+    (param,) = probe.__click_params__
+    assert tuple(param.type.choices) == ACTUATOR_MODELS
+
+
+@pytest.mark.parametrize("command", ["derive", "eval", "search", "pareto"])
+def test_seed_options_share_one_range(command: str) -> None:
+    result = rgc(command, "--seed", "-1", "x")
+    assert result.exit_code == 2
+    assert "--seed" in result.output
