@@ -54,7 +54,9 @@ N-fold and one driver keeps many workers busy (docs/search.md, "Parallelism and 
 ``-j 1`` is the algorithm above, unchanged.
 
 Numerics are float64 by default, like the original
-(``torch.set_default_dtype(float64)``); ``dtype="float32"`` is about twice as fast. torch uses
+(``torch.set_default_dtype(float64)``); ``dtype="float32"`` cuts the learning phase by about
+20 % (``benchmarks/bench_ghs_overhead.py``; the design phase is unchanged) and its proposals
+leave float64's after some ten iterations, so it is not the default. torch uses
 ``num_threads`` threads (the original: 1), which also keeps runs reproducible.
 """
 
