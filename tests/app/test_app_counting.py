@@ -3,25 +3,11 @@
 from __future__ import annotations
 
 import pytest
+from toy_grammars import TWINS
 
 from rgdsl.app.counting import count, naive_check
 from rgdsl.diag import ConfigError
 from rgdsl.lang import compile_source, load_grammar
-
-#: Two interchangeable legs: outside the class the generating polynomials handle.
-TWINS = """rg 1
-grammar twins
-start s
-node s, leg
-terminal node link
-terminal edge joint
-link l1 { length: 0.1 m }
-link l2 { length: 0.2 m }
-joint j1 { type: hinge }
-rule make { lhs { s: s } rhs { s: l1  x: leg  y: leg  s -> x  s -> y } }
-rule end1 { lhs { leg: leg  p -> leg } rhs { p  n: l1  p -> n: j1 } }
-rule end2 { lhs { leg: leg  p -> leg } rhs { p  n: l2  p -> n: j1 } }
-"""
 
 
 @pytest.fixture(scope="module")
