@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
+from kill_child import kill_once_stored
 from toy_terrains import meta, multi
 
 from rgdsl.diag import ConfigError, StoreError
@@ -244,23 +243,7 @@ def test_a_multi_terrain_search_killed_mid_run_resumes_with_every_part(tmp_path:
     script.write_text(SCRIPT)
     here = str(Path(__file__).parent)
     proc = subprocess.Popen([sys.executable, str(script), str(path), here, "60"])
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and proc.poll() is None:
-            if path.exists():
-                try:
-                    with Store.open(path) as reader:
-                        if reader.count_evaluations() >= 15:
-                            break
-                except StoreError:
-                    pass
-            time.sleep(0.01)
-        assert proc.poll() is None, "the child finished before it could be killed"
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait()
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    kill_once_stored(proc, path, 15)
     with Store.open(path) as reader:
         survived = reader.count_evaluations()
         parts = list(reader.iter_terrain_results())

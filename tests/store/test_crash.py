@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
+from kill_child import kill_once_stored
 
-from rgdsl.diag import StoreError
 from rgdsl.search import get_backend, run_search
 from rgdsl.search.toy import ToySpace, toy_reward
 from rgdsl.store import SearchMeta, Store
@@ -63,25 +61,7 @@ def test_sigkill_mid_search_loses_nothing_and_repeats_nothing(tmp_path: Path, na
     script.write_text(SCRIPT)
     args = [str(path), name, json.dumps(CONFIG), str(ITERATIONS)]
     proc = subprocess.Popen([sys.executable, str(script), *args])
-    try:
-        deadline = time.monotonic() + 60
-        killed_at = 0
-        while time.monotonic() < deadline and proc.poll() is None:
-            if path.exists():
-                try:
-                    with Store.open(path) as reader:
-                        killed_at = reader.count_evaluations()
-                except StoreError:  # the child may still be creating it
-                    killed_at = 0
-                if killed_at >= 20:
-                    break
-            time.sleep(0.01)
-        assert proc.poll() is None, "the child finished before it could be killed"
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait()
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    killed_at = kill_once_stored(proc, path, 20)
 
     with Store.open(path) as reader:
         survived = reader.count_evaluations()
