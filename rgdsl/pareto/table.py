@@ -13,14 +13,16 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from itertools import combinations
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from rgdsl.diag import StoreError
 from rgdsl.pareto.front import pareto_front
-from rgdsl.store import Store
+from rgdsl.store import EvaluationRecord, Store, TerrainResult
 
-__all__ = ["DesignRow", "TerrainTable", "front_numbers", "terrain_table"]
+__all__ = ["DesignRow", "TerrainTable", "front_numbers", "table_of", "terrain_table"]
 
 NOT_EVALUATED = "not evaluated"
 
@@ -98,19 +100,37 @@ def front_numbers(fronts: Iterable[np.ndarray]) -> dict[int, int]:
 def terrain_table(store: Store, terrains: Sequence[str] | None = None) -> TerrainTable:
     """The table of ``store``'s designs on ``terrains`` (default: every terrain the store has
     results for, the search's own first). StoreError for a terrain it lacks."""
-    known = [(label, key) for label, key, _ in store.evaluators()]
+    return table_of(
+        store.path,
+        store.evaluators(),
+        store.iter_evaluations(),
+        store.iter_terrain_results(),
+        terrains,
+    )
+
+
+def table_of(
+    path: Path | str,
+    evaluators: Iterable[tuple[str, str, Any]],
+    evaluations: Iterable[EvaluationRecord],
+    terrain_results: Iterable[TerrainResult],
+    terrains: Sequence[str] | None = None,
+) -> TerrainTable:
+    """:func:`terrain_table` from rows already read (a report reads them once for all it
+    shows); ``path`` names the store in the error for a missing terrain."""
+    known = [(label, key) for label, key, _ in evaluators]
     labels = [label for label, _ in known]
     chosen = list(labels if terrains is None else terrains)
     missing = [t for t in chosen if t not in labels]
     if missing:
         raise StoreError(
-            f"{store.path}: no results for terrain(s) {', '.join(map(repr, missing))}; it has "
+            f"{path}: no results for terrain(s) {', '.join(map(repr, missing))}; it has "
             f"{', '.join(map(repr, labels)) or 'none'}. Add them with `rgc eval-store "
-            f"{store.path} --terrain {','.join(missing)}`."
+            f"{path} --terrain {','.join(missing)}`."
         )
     column = {key: chosen.index(label) for label, key in known if label in chosen}
     designs: dict[str, DesignRow] = {}
-    for rec in store.iter_evaluations():
+    for rec in evaluations:
         if rec.design_hash not in designs:
             designs[rec.design_hash] = DesignRow(
                 rec.design_hash, rec.rule_names, rec.rule_indices, rec.eval_index
@@ -120,7 +140,7 @@ def terrain_table(store: Store, terrains: Sequence[str] | None = None) -> Terrai
     rewards = np.zeros((n, k))
     valid = np.zeros((n, k), dtype=bool)
     reasons = [[NOT_EVALUATED] * k for _ in range(n)]
-    for r in store.iter_terrain_results():
+    for r in terrain_results:
         i, j = row.get(r.design_hash), column.get(r.evaluator)
         if i is None or j is None:
             continue

@@ -90,11 +90,11 @@ def read_run(path: str | Path) -> RunContents:
         training = tuple(store.iter_training())
         evaluators = tuple(store.evaluators())
         terrain_results = tuple(store.iter_terrain_results())
-        table = None
-        if len(evaluators) > 1:
-            from rgdsl.pareto.table import terrain_table
+    table = None
+    if len(evaluators) > 1:
+        from rgdsl.pareto.table import table_of
 
-            table = terrain_table(store)
+        table = table_of(path, evaluators, evaluations, terrain_results)
     if not evaluations:
         raise StoreError(
             f"{path}: the results store has no evaluations yet, so there is nothing to report. "
