@@ -37,17 +37,23 @@ def test_forward_speed_adds_twice_the_velocity(quadruped):
     assert step_rewards(_state(quadruped, qvel=qvel), layout, CONFIG) == pytest.approx(6.0)
 
 
-def test_reward_matches_the_rotation_matrix_of_any_pose(quadruped):
-    rng = np.random.default_rng(0)
-    data = mujoco.MjData(quadruped)
-    layout = StateLayout.from_model(quadruped)
-    for _ in range(5):
-        qpos = quadruped.qpos0.copy()
+def _random_poses(model, rng, count):
+    """``count`` random root orientations and velocities, kinematics done: (data, qpos, qvel)."""
+    data = mujoco.MjData(model)
+    for _ in range(count):
+        qpos = model.qpos0.copy()
         quat = rng.normal(size=4)
         qpos[3:7] = quat / np.linalg.norm(quat)
-        qvel = rng.normal(size=quadruped.nv)
+        qvel = rng.normal(size=model.nv)
         data.qpos[:], data.qvel[:] = qpos, qvel
-        mujoco.mj_kinematics(quadruped, data)
+        mujoco.mj_kinematics(model, data)
+        yield data, qpos, qvel
+
+
+def test_reward_matches_the_rotation_matrix_of_any_pose(quadruped):
+    rng = np.random.default_rng(0)
+    layout = StateLayout.from_model(quadruped)
+    for data, qpos, qvel in _random_poses(quadruped, rng, 5):
         rot = data.xmat[1].reshape(3, 3)
         expected = -2 * rot[0, 0] + 2 * rot[2, 1] + 2 * qvel[0]
         got = step_rewards(_state(quadruped, qpos, qvel), layout, CONFIG)
@@ -58,15 +64,8 @@ def test_the_environments_score_every_state_as_the_evaluation_does(quadruped):
     """Two implementations of one reward (MPPI's, on state rows; dm_control's, on xmat) with
     the weights from one place: they agree on any pose and velocity, in a real model."""
     rng = np.random.default_rng(1)
-    data = mujoco.MjData(quadruped)
     layout = StateLayout.from_model(quadruped)
-    for _ in range(8):
-        qpos = quadruped.qpos0.copy()
-        quat = rng.normal(size=4)
-        qpos[3:7] = quat / np.linalg.norm(quat)
-        qvel = rng.normal(size=quadruped.nv)
-        data.qpos[:], data.qvel[:] = qpos, qvel
-        mujoco.mj_kinematics(quadruped, data)
+    for data, qpos, qvel in _random_poses(quadruped, rng, 8):
         mppi = step_rewards(_state(quadruped, qpos, qvel), layout, CONFIG)
         assert forward_reward(data.xmat[1], data.qvel[0:3]) == pytest.approx(mppi, abs=1e-12)
 
