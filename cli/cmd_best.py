@@ -54,6 +54,9 @@ def best(
     scored = None
     with Store.open(store_path) as store:
         meta = store.meta
+        screened = 0
+        if "screening" in meta.evaluator_config:
+            screened = sum(r.screened_out for r in store.iter_evaluations())
         if combine is None:
             ranked = best_designs(store, top)
         else:
@@ -63,9 +66,13 @@ def best(
             names = parse_terrains(terrains, option="--terrains") if terrains else None
             scored = combined_records(store, combine, names)
             ranked = rank(scored.records, top)
+    if screened:
+        note = f"{screened} designs screened out: they have no full-fidelity reward and do not rank"
     if not ranked:
-        click.echo(f"{store_path}: no valid design yet")
+        click.echo(f"{store_path}: no valid design yet" + (f" ({note})" if screened else ""))
         return
+    if screened:
+        click.echo(f"full-fidelity rewards only; {note}")
     grammar = None
     if output is not None:
         from rgdsl.cli.paths import check_output_dir

@@ -130,6 +130,20 @@ def _terrain_lines(store: Store) -> None:
         click.echo(f"terrain     {terrain}: {len(rewards)} results ({len(good)} valid){best}")
 
 
+def _screening_lines(rows: list[Any], screening: dict[str, Any], profile: Any) -> None:
+    """How a screening search spent its evaluations: screened out, confirmed, stopped early."""
+    out = [r for r in rows if r.screened_out]
+    confirmed = [r for r in rows if r.fidelity == "full" and r.screen_reward is not None]
+    stopped = sum(r.stopped_at is not None for r in rows)
+    cheap = screening.get("profile") or profile
+    stop = screening.get("stop_after")
+    how = f"{cheap} profile" + (f", early stop after {stop} control steps" if stop else "")
+    click.echo(
+        f"screening   {how}: {len(out)} screened out ({stopped} stopped early), "
+        f"{len(confirmed)} passed the screen; only full-fidelity ({profile}) rewards are scores"
+    )
+
+
 def _summary(store: Store) -> None:
     meta = store.meta
     rows = list(store.iter_evaluations())
@@ -141,6 +155,9 @@ def _summary(store: Store) -> None:
         f"grammar {meta.grammar_name!r} ({meta.grammar_hash[:12]})"
     )
     click.echo(f"evaluations {len(rows)} ({len(valid)} valid) over {iterations} iterations")
+    screening = meta.evaluator_config.get("screening")
+    if isinstance(screening, dict):
+        _screening_lines(rows, screening, meta.evaluator_config.get("profile"))
     if meta.combine is not None:
         click.echo(
             f"scored by   {meta.combine} of {', '.join(t for t, _ in meta.terrain_evaluators())}"

@@ -25,6 +25,8 @@ from rgdsl.cli.options import (
     sets_option,
 )
 
+from rgdsl.control.profiles import PROFILES
+
 __all__ = ["search"]
 
 DEFAULT_ALGOS = ("ghs", "mcts", "random")
@@ -100,6 +102,35 @@ DEFAULT_ALGOS = ("ghs", "mcts", "random")
     default=None,
     help="Checkpoint the backend every K batches (default: per backend).",
 )
+@click.option(
+    "--screen",
+    "screen_profile",
+    type=click.Choice(list(PROFILES)),
+    default=None,
+    help="Screen every design with this cheaper MPPI profile and evaluate only promising "
+    "ones at --profile (see --screen-floor, --screen-margin).",
+)
+@click.option(
+    "--stop-after",
+    type=click.IntRange(min=1),
+    default=None,
+    metavar="K",
+    help="Stop a screening episode early once, after K control steps, its running reward "
+    "is below the bar (works with or without --screen).",
+)
+@click.option(
+    "--screen-floor",
+    type=float,
+    default=None,
+    help="The lowest bar a screen must reach: 'not moving' (default 4.01; standing still "
+    "scores 4.0).",
+)
+@click.option(
+    "--screen-margin",
+    type=float,
+    default=None,
+    help="The bar is at most this far below the best screening score so far (default 0.2).",
+)
 @execution_options
 def search(
     grammar: str,
@@ -108,18 +139,25 @@ def search(
     sets: tuple[str, ...],
     options: tuple[str, ...],
     store_path: Path | None,
+    screen_profile: str | None,
+    stop_after: int | None,
+    screen_floor: float | None,
+    screen_margin: float | None,
     **values: Any,
 ) -> None:
     """Search GRAMMAR's designs for the best robot on --terrain.
 
     Every evaluation is saved in --store the moment it finishes; run the same command again
     to resume after Ctrl-C or a crash. With several terrains, each one's result is stored
-    too: `rgc best --combine` and `rgc pareto` re-score them without simulating.
+    too: `rgc best --combine` and `rgc pareto` re-score them without simulating. With
+    --screen and/or --stop-after a design that does not reach the bar is screened out: the
+    store keeps its screening score apart, and only full-profile rewards are scores.
     """
     from rgdsl.cli.paths import check_output
     from rgdsl.cli.search_display import SearchDisplay
 
     from rgdsl.app.assignments import parse_assignments, typed_assignments
+    from rgdsl.app.screening import screening_from_options
     from rgdsl.app.search_job import SearchRequest, prepare_search
     from rgdsl.search import get_backend
 
@@ -132,6 +170,7 @@ def search(
         overrides=parse_assignments(sets, "--set"),
         options=typed_assignments(options, get_backend(name).Config, "--option"),
         store_path=store_path,
+        screening=screening_from_options(screen_profile, stop_after, screen_floor, screen_margin),
         **values,
     )
     job = prepare_search(request)
@@ -157,6 +196,8 @@ def search(
         )
         sys.exit(130)
     best = "none valid" if summary.best_reward is None else f"{summary.best_reward:.4f}"
+    if request.screening is not None and summary.best_reward is None:
+        best = "none confirmed at full fidelity"
     click.echo(
         f"{summary.iterations_done} iterations, {summary.evaluations} evaluations "
         f"({summary.simulated} simulated now); best reward {best}",

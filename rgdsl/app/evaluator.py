@@ -5,19 +5,24 @@
 receive a copy). Its :meth:`~SimEvaluator.identity` is what a results store records as its
 evaluator: two searches whose identities differ never share results, so every input that
 changes a reward (the MPPI constants after the profile, terrain hint and overrides are applied,
-the terrain file's bytes, the actuator and contact models) is in it, and what does not
-(MuJoCo threads, the seed of each evaluation) is not.
+the terrain file's bytes, the actuator and contact models, the screening settings) is in
+it, and what does not (MuJoCo threads, the seed of each evaluation) is not.
+
+With a :class:`~rgdsl.app.screening.Screening` it screens each design cheaply and confirms
+only promising ones at full fidelity; its outcome says which fidelity its reward is.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from dataclasses import dataclass, field
 from typing import Any
 
+from rgdsl.app.screening import Screening
 from rgdsl.diag import ConfigError
 
-__all__ = ["SimEvaluator", "terrain_hash"]
+__all__ = ["Screening", "SimEvaluator", "terrain_hash"]
 
 
 @dataclass(frozen=True)
@@ -30,23 +35,74 @@ class SimEvaluator:
     nthread: int | None = None
     #: actuator model (``rgdsl.mjcf.ActuatorConfig.model``); part of the store's identity
     actuator: str = "bullet"
+    #: screen every design cheaply, confirm promising ones at ``profile`` (None: no screening)
+    screening: Screening | None = None
+    #: the best screening score of the search so far (:meth:`against`; not in the identity)
+    best_screen: float | None = None
+
+    def against(self, best_screen: float | None) -> SimEvaluator:
+        """This evaluator for a search whose best screening score so far is ``best_screen``
+        (the driver calls it before each evaluation; without screening it changes nothing)."""
+        if self.screening is None or best_screen == self.best_screen:
+            return self
+        return dataclasses.replace(self, best_screen=best_screen)
 
     def __call__(self, state: Any, seed: int) -> Any:
-        from rgdsl.exec import evaluate
         from rgdsl.search import Outcome
 
-        result = evaluate(
+        if self.screening is not None:
+            return self._screened(state, seed)
+        result = self._evaluate(state, seed, self.profile)
+        if not result.valid or result.reward is None:
+            return Outcome(None, result.reason or "invalid")
+        return Outcome(float(result.reward), "")
+
+    def _evaluate(self, state: Any, seed: int, profile: str, stop: Any = None) -> Any:
+        from rgdsl.exec import evaluate
+
+        return evaluate(
             state.graph,
             terrain=self.terrain,
-            profile=self.profile,
+            profile=profile,
             overrides=self.overrides,
             seed=seed,
             nthread=self.nthread,
             actuator=self.actuator,
+            stop=stop,
         )
-        if not result.valid or result.reward is None:
-            return Outcome(None, result.reason or "invalid")
-        return Outcome(float(result.reward), "")
+
+    def _screened(self, state: Any, seed: int) -> Any:
+        """Screen, then confirm at full fidelity if the screen reaches the bar (see
+        :mod:`rgdsl.app.screening`)."""
+        from rgdsl.control.stopping import StopRule
+        from rgdsl.search import Outcome
+
+        s = self.screening
+        assert s is not None
+        bar = s.bar(self.best_screen)
+        name = s.screen_profile(self.profile)
+        stop = None if s.stop_after is None else StopRule(s.stop_after, bar)
+        first = self._evaluate(state, seed, name, stop)
+        if not first.valid or first.reward is None:
+            # never simulated (self-collision, a model MuJoCo refuses): so at every fidelity
+            fidelity = "full" if first.sim_steps == 0 else "screen"
+            return Outcome(None, first.reason or "invalid", fidelity=fidelity)
+        screened = float(first.reward)
+        if first.stopped_at is not None:
+            why = (
+                f"screened out: stopped at control step {first.stopped_at} of the {name} "
+                f"profile, running reward {screened:.4f} below the bar {bar:.4f}"
+            )
+            return Outcome(screened, why, (), "screen", screened, first.stopped_at)
+        if name == self.profile:  # the whole episode at full fidelity: it is the full result
+            return Outcome(screened, "", (), "full", screened)
+        if screened < bar:
+            why = f"screened out: {name}-profile reward {screened:.4f} below the bar {bar:.4f}"
+            return Outcome(screened, why, (), "screen", screened)
+        final = self._evaluate(state, seed, self.profile)
+        if not final.valid or final.reward is None:
+            return Outcome(None, final.reason or "invalid", (), "full", screened)
+        return Outcome(float(final.reward), "", (), "full", screened)
 
     def identity(self) -> dict[str, Any]:
         """What must match for stored results to be reused (threads do not change results)."""
@@ -67,7 +123,14 @@ class SimEvaluator:
             "mppi": config,
             "actuator": ActuatorConfig.of(self.actuator).to_dict(),
             "contact": {"cone": CONE, "noslip_iterations": NOSLIP_ITERATIONS},
+            # absent without screening, so every store made before it keeps its identity
+            **({} if self.screening is None else {"screening": self.screening.to_dict()}),
         }
+
+    def check(self) -> None:
+        """ConfigError for screening settings that make no sense (before a store exists)."""
+        if self.screening is not None:
+            self.screening.check(self.profile, self.overrides, self.terrain)
 
 
 def terrain_hash(terrain: str) -> str:

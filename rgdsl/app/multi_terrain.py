@@ -44,8 +44,11 @@ def search_evaluator(
     *,
     nthread: int | None,
     actuator: str,
+    screening: Any = None,
 ) -> Any:
-    """The evaluator of a search on ``terrain`` (``flat`` or ``flat,ridged,...``)."""
+    """The evaluator of a search on ``terrain`` (``flat`` or ``flat,ridged,...``), screening
+    its designs with ``screening`` (a :class:`~rgdsl.app.screening.Screening`, one terrain
+    only) when given; ConfigError for settings that make no sense."""
     from rgdsl.search.objectives import (
         Combination,
         MultiTerrainEvaluator,
@@ -60,8 +63,21 @@ def search_evaluator(
                 f"--combine {combine} needs several terrains to combine; give them as "
                 f"--terrain {terrains[0]},ridged (or leave --combine out)."
             )
-        return SimEvaluator(
-            terrains[0], profile, dict(overrides), nthread=nthread, actuator=actuator
+        sim = SimEvaluator(
+            terrains[0],
+            profile,
+            dict(overrides),
+            nthread=nthread,
+            actuator=actuator,
+            screening=screening,
+        )
+        sim.check()
+        return sim
+    if screening is not None:
+        raise ConfigError(
+            f"screening (--screen, --stop-after) works on one terrain; this search has "
+            f"{len(terrains)} ({', '.join(terrains)}). Screen on one terrain, or search "
+            f"without screening."
         )
     combination = Combination.parse(combine or "mean", terrains)
     parts = []

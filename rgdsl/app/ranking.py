@@ -2,7 +2,9 @@
 
 A design evaluated several times (another seed, a resumed run) counts once, with its best valid
 reward, as the paper's V̂ does; ties go to the earlier evaluation, so a ranking never depends on
-the order rows come back in. Invalid evaluations never rank. The design files replay each
+the order rows come back in. Invalid evaluations never rank, and neither do screened-out ones
+(a screening search's cheap score is no score: only full-fidelity rewards rank, see
+:mod:`rgdsl.app.screening`). The design files replay each
 design's derivation in the grammar the store recorded, and their names take a sanitised part
 of the stored design hash (:func:`safe_name`): a store can come from anyone.
 """
@@ -33,7 +35,7 @@ def rank(records: Iterable[EvaluationRecord], top: int | None = None) -> list[Ra
     docstring for the rules)."""
     by_design: dict[str, EvaluationRecord] = {}
     for r in records:
-        if r.reward is None:
+        if r.reward is None or r.fidelity != "full":
             continue
         seen = by_design.get(r.design_hash)
         if (

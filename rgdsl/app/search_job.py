@@ -31,6 +31,7 @@ from rgdsl.app.evaluator import SimEvaluator
 from rgdsl.app.execution import cores, search_executor, threads_per_evaluation
 from rgdsl.app.grammars import load_grammar_arg
 from rgdsl.app.multi_terrain import search_evaluator
+from rgdsl.app.screening import Screening
 
 if TYPE_CHECKING:
     from rgdsl.derive.grammar import Grammar
@@ -82,6 +83,9 @@ class SearchRequest:
     retries: int = 2
     eval_timeout: float | None = None
     asynchronous: bool = False
+    #: screen every design cheaply and confirm promising ones at ``profile``
+    #: (:mod:`rgdsl.app.screening`); part of the store's evaluator identity
+    screening: Screening | None = None
 
 
 @dataclass(frozen=True)
@@ -176,7 +180,13 @@ def prepare_search(request: SearchRequest) -> SearchJob:
     space = GrammarSpace(grammar, max_depth=r.depth)
     nthread = threads_per_evaluation(r.executor, r.jobs, r.threads)
     evaluator = search_evaluator(
-        r.terrain, r.combine, r.profile, r.overrides, nthread=nthread, actuator=r.actuator
+        r.terrain,
+        r.combine,
+        r.profile,
+        r.overrides,
+        nthread=nthread,
+        actuator=r.actuator,
+        screening=r.screening,
     )
     backend = cls(space, config, seed=r.seed)
     meta = SearchMeta(

@@ -17,6 +17,7 @@ from rgdsl.control.protocol import (
 )
 from rgdsl.control.reward import StateLayout, step_rewards
 from rgdsl.control.rollout import SampleRollouts, initial_state
+from rgdsl.control.stopping import StopRule
 
 __all__ = [
     "FIR_TAPS",
@@ -28,6 +29,7 @@ __all__ = [
     "MPPIController",
     "SampleRollouts",
     "StateLayout",
+    "StopRule",
     "apply_overrides",
     "available_controllers",
     "get_controller",

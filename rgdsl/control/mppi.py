@@ -12,6 +12,9 @@ The algorithm is the original's (``docs/compatibility.md`` §4.2):
 - **result**: the mean of the T·interval per-step main-sim rewards; above ``result_bound``,
   or after any divergence, the episode is invalid (``ControlResult.valid`` False with a
   reason). Nothing here raises for a diverging sim.
+- **early stop** (optional, :mod:`rgdsl.control.stopping`): after each control step a stop rule
+  may end the episode when its running mean reward is below a bar; the result is the mean over
+  the steps run, marked ``stopped_at``. Without a rule nothing is computed or changed.
 
 Where this differs from the original: the sample sims are not kept in lock-step with the
 main sim; each update restarts every rollout from the main sim's exact state and warm start,
@@ -32,12 +35,20 @@ from rgdsl.control.protocol import ControlResult, ProgressFn
 from rgdsl.control.reward import StateLayout, step_rewards
 from rgdsl.control.rollout import SampleRollouts, diverged_rows
 from rgdsl.control.sampler import sample_sequences
+from rgdsl.control.stopping import StopRule
 from rgdsl.diag import ConfigError
 
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["MPPI", "MPPIController", "check_timestep", "mppi_weights", "run_episode"]
+__all__ = [
+    "MPPI",
+    "MPPIController",
+    "StopRule",
+    "check_timestep",
+    "mppi_weights",
+    "run_episode",
+]
 
 _DIVERGENCE_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADCTRL")
 
@@ -150,6 +161,7 @@ def run_episode(
     *,
     progress: ProgressFn | None = None,
     rollouts: SampleRollouts | None = None,
+    stop: StopRule | None = None,
 ) -> ControlResult:
     """Optimise one episode with MPPI (see the module docstring).
 
@@ -164,6 +176,10 @@ def run_episode(
         ``progress(done, total)`` after each control step.
     rollouts : SampleRollouts, optional
         Reuse a pool (or inject a reference implementation); closed only if created here.
+    stop : StopRule, optional
+        End the episode early once its running mean reward falls below the rule's bar
+        (:mod:`rgdsl.control.stopping`); the result is valid, scored over the steps run, with
+        ``stopped_at`` set. Without one (or if it never fires) the episode is unchanged.
 
     Returns
     -------
@@ -174,7 +190,7 @@ def run_episode(
     own = rollouts is None
     pool = rollouts or SampleRollouts(model, config, config.resolved_nthread())
     try:
-        return _episode(model, initial_state, config, pool, progress, start)
+        return _episode(model, initial_state, config, pool, progress, start, stop)
     finally:
         if own:
             pool.close()
@@ -187,6 +203,7 @@ def _episode(
     pool: SampleRollouts,
     progress: ProgressFn | None,
     start: float,
+    stop: StopRule | None = None,
 ) -> ControlResult:
     import mujoco
 
@@ -198,6 +215,8 @@ def _episode(
     controls = np.zeros((config.episode, model.nu))
     main_s = 0.0
     done, reason = 0, ""
+    stopped_at: int | None = None
+    earned = 0.0  # the main sim's reward so far (only kept for a stop rule)
     try:
         if not mppi.update(main.state, main.warmstart(), config.first_samples):
             reason = "every rollout of the warm-up update diverged"
@@ -217,6 +236,12 @@ def _episode(
                 break
             if progress is not None:
                 progress(done, config.episode)
+            if stop is not None and done < config.episode:
+                with np.errstate(invalid="ignore", over="ignore"):
+                    earned += float(step_rewards(block, layout, config).sum())
+                if stop.stops(done, earned / (done * config.interval)):
+                    stopped_at = done
+                    break
     except mujoco.FatalError as err:  # pragma: no cover - MuJoCo aborts only on corrupt models
         reason = f"MuJoCo failed: {err}"
     t0 = time.perf_counter()
@@ -248,6 +273,7 @@ def _episode(
         },
         diverged_samples=mppi.diverged,
         control_interval=config.interval,
+        stopped_at=stopped_at if not reason else None,
     )
 
 
@@ -265,7 +291,8 @@ class MPPIController:
         config: MPPIConfig,
         seed: int,
         progress: ProgressFn | None = None,
+        stop: StopRule | None = None,
     ) -> ControlResult:
-        """Run one MPPI episode; ``seed`` replaces ``config.seed``."""
+        """Run one MPPI episode; ``seed`` replaces ``config.seed``; ``stop`` may end it early."""
         config = dataclasses.replace(config, seed=int(seed))
-        return run_episode(model, initial_state, config, progress=progress)
+        return run_episode(model, initial_state, config, progress=progress, stop=stop)

@@ -60,6 +60,9 @@ class ControlResult:
         Rollouts that diverged and got weight 0.
     control_interval : int
         Sim steps per control input.
+    stopped_at : int or None
+        The control step after which a stop rule ended the episode (``rewards`` and
+        ``controls`` then cover only those steps); None when it ran to the end.
     """
 
     rewards: np.ndarray
@@ -71,6 +74,7 @@ class ControlResult:
     timings: dict[str, float] = field(default_factory=dict)
     diverged_samples: int = 0
     control_interval: int = 1
+    stopped_at: int | None = None
 
     @property
     def steps_per_second(self) -> float:

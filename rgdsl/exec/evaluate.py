@@ -23,6 +23,7 @@ import numpy as np
 from rgdsl.control.config import MPPIConfig, apply_overrides
 from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
+from rgdsl.control.stopping import StopRule
 from rgdsl.diag import DeriveError, DesignFileError, MjcfCompileError, RgError
 from rgdsl.exec.mujoco_log import silence_mujoco_warnings
 from rgdsl.robot.load import complete_design, load_robot
@@ -80,6 +81,9 @@ class EvalResult:
     actuator : dict
         The actuator model the robot was built with (``ActuatorConfig.to_dict()``); results
         of different actuator models are different measurements.
+    stopped_at : int or None
+        The control step after which an early-stop rule ended the episode (``reward`` is then
+        the mean over those steps only, a screening score); None for a whole episode.
     """
 
     reward: float | None
@@ -99,6 +103,7 @@ class EvalResult:
     design: str | None = None
     diverged_samples: int = 0
     actuator: dict[str, Any] = field(default_factory=dict)
+    stopped_at: int | None = None
 
     @property
     def steps_per_second(self) -> float:
@@ -187,6 +192,7 @@ _RESULT_TYPES: dict[str, tuple[tuple[type, ...], str]] = {
     "design": ((str, type(None)), "text or null"),
     "diverged_samples": ((int,), "an integer"),
     "actuator": ((dict,), "an object"),
+    "stopped_at": ((int, type(None)), "an integer or null"),
 }
 
 
@@ -298,6 +304,7 @@ def evaluate(
     controller: str = "mppi",
     label: str | None = None,
     actuator: Any = None,
+    stop: StopRule | None = None,
 ) -> EvalResult:
     """Evaluate one complete design with the original's MPC procedure.
 
@@ -325,6 +332,10 @@ def evaluate(
     actuator : ActuatorConfig, str or dict, optional
         The actuator model (default: the original's motor law, ``ActuatorConfig()``);
         recorded as ``EvalResult.actuator``.
+    stop : StopRule, optional
+        End the episode early when its running reward falls below the rule's bar (a
+        screening evaluation, :mod:`rgdsl.control.stopping`); the controller must accept a
+        ``stop`` argument (MPPI does). Without one the evaluation is the full episode.
 
     Returns
     -------
@@ -379,8 +390,9 @@ def evaluate(
     # whatever fails here fails for the terrain's sake
     model = compile_model(robot, terrain_obj, config=actuators, validate=False)
     build = time.perf_counter() - start
+    early = {} if stop is None else {"stop": stop}  # a plug-in controller may not take it
     outcome: ControlResult = ctrl.optimise(
-        model, initial_state(model), config=config, seed=int(seed), progress=progress
+        model, initial_state(model), config=config, seed=int(seed), progress=progress, **early
     )
     wall = time.perf_counter() - start
     return EvalResult(
@@ -392,5 +404,6 @@ def evaluate(
         controls=outcome.controls,
         timings={"build": build, **outcome.timings},
         diverged_samples=outcome.diverged_samples,
+        stopped_at=getattr(outcome, "stopped_at", None),
         **{**common, "control_interval": outcome.control_interval},
     )

@@ -47,8 +47,10 @@ from rgdsl.search.checkpoint import CheckpointError
 from rgdsl.search.executors import SerialExecutor, WorkerDied, process_executor
 from rgdsl.search.space import DesignSpace, DesignState
 from rgdsl.store import Checkpoint, EvaluationRecord, Store, TerrainResult, TrainingRecord
+from rgdsl.store.records import FIDELITIES
 
 __all__ = [
+    "FIDELITIES",
     "Evaluator",
     "FaultPolicy",
     "Outcome",
@@ -82,18 +84,43 @@ class Outcome:
 
     A multi-terrain evaluation's ``reward`` is the combination the backend learns from, and
     ``parts`` its per-terrain results, each stored under its own evaluator identity.
+
+    A screening evaluator (``rgdsl.app.screening``) also says which fidelity ``reward`` is:
+    ``"full"`` (a full evaluation: the design's score) or ``"screen"`` (only the cheap one,
+    which found the design not worth a full one; the backend still learns from it, the store
+    keeps it apart from scores). ``screen_reward`` is the screening score (``None`` without
+    screening) and ``stopped_at`` the control step an early stop ended it at.
     """
 
     reward: float | None
     reason: str = ""
     parts: tuple[TerrainOutcome, ...] = ()
+    fidelity: str = "full"
+    screen_reward: float | None = None
+    stopped_at: int | None = None
 
     @property
     def valid(self) -> bool:
         return self.reward is not None
 
+    @property
+    def score(self) -> float | None:
+        """The design's score: ``reward`` at full fidelity, else ``None`` (screened out)."""
+        return self.reward if self.fidelity == "full" else None
+
+    @classmethod
+    def of_record(cls, rec: EvaluationRecord) -> Outcome:
+        """The outcome a stored evaluation was (what the backend learned from it): a screened
+        out design's screening score, else its reward."""
+        reward = rec.reward if rec.fidelity == "full" else rec.screen_reward
+        return cls(reward, rec.reason, (), rec.fidelity, rec.screen_reward, rec.stopped_at)
+
 
 Evaluator = Callable[[DesignState, int], Outcome]
+"""An evaluator may also have ``against(best_screen) -> Evaluator``: the driver then submits
+each evaluation to ``evaluate.against(b)``, ``b`` the best screening score the backend has
+been told of so far (``None`` before any), so a screening evaluator can judge a design by the
+search's best (see :mod:`rgdsl.app.screening`)."""
 
 
 @dataclass(frozen=True)
@@ -385,7 +412,8 @@ class _Driver:
         self.next_index = 0
         self.simulated = 0
         self.exhausted = False
-        self.best: tuple[float, tuple[int, ...]] | None = None
+        self.best: tuple[float, tuple[int, ...]] | None = None  # full-fidelity scores only
+        self.best_screen: float | None = None  # the best screening score observed
         backend.plan(batch)
         ckpt = store.last_checkpoint()
         if ckpt is not None:
@@ -401,7 +429,7 @@ class _Driver:
             self.next_index = ckpt.next_index
         for rec in store.iter_evaluations():
             if rec.eval_index < self.next_index:
-                self._note_best(rec.reward, rec.rule_indices)
+                self._note_best(Outcome.of_record(rec), rec.rule_indices)
         self.recorded = {r.eval_index: r for r in store.iter_evaluations(start=self.next_index)}
         self.observed = self.next_index  # outcomes given to the backend (none is in flight
         # at a checkpoint, so that is every evaluation before it)
@@ -420,9 +448,12 @@ class _Driver:
             )
         return deque(r.eval_index for r in sorted(ordered, key=lambda r: r.info["order"]))
 
-    def _note_best(self, reward: float | None, rules: tuple[int, ...]) -> None:
+    def _note_best(self, outcome: Outcome, rules: tuple[int, ...]) -> None:
+        reward, screen = outcome.score, outcome.screen_reward
         if reward is not None and (self.best is None or reward > self.best[0]):
             self.best = (reward, tuple(rules))
+        if screen is not None and (self.best_screen is None or screen > self.best_screen):
+            self.best_screen = screen
 
     # -- the event loop --------------------------------------------------------------------
 
@@ -490,7 +521,7 @@ class _Driver:
                     f"{list(prop.state.rules)}. The store was written by a different version "
                     f"or configuration; start a new --store."
                 )
-            p.outcome, p.record = Outcome(rec.reward, rec.reason), False
+            p.outcome, p.record = Outcome.of_record(rec), False
         elif not self.replay:
             self._launch(p)
         # else: it never finished; it is launched once the recorded outcomes are replayed
@@ -498,7 +529,7 @@ class _Driver:
     def _launch(self, p: _Pending) -> None:
         cached = self.store.find_cached(p.prop.state.key, p.seed)
         if cached is not None:  # the same design with the same seed: reuse its result
-            p.outcome = Outcome(cached.reward, cached.reason)
+            p.outcome = Outcome.of_record(cached)
             p.worker, p.reused_from = "store", cached.eval_index
             if not self.asynchronous:
                 self._store(p)
@@ -507,7 +538,9 @@ class _Driver:
 
     def _submit(self, p: _Pending) -> None:
         p.executor = self.executor
-        p.future = self.executor.submit(_run_one, self.evaluate, p.prop.state, p.seed)
+        against = getattr(self.evaluate, "against", None)
+        evaluate = self.evaluate if against is None else against(self.best_screen)
+        p.future = self.executor.submit(_run_one, evaluate, p.prop.state, p.seed)
         timeout = self.faults.eval_timeout
         # counted from the task's start where the executor says when that is (a new worker's
         # start-up is not the evaluation's time), else from now
@@ -643,7 +676,7 @@ class _Driver:
             self._store(p)
         del self.pending[p.index]
         self.observed += 1
-        self._note_best(p.outcome.reward, p.prop.state.rules)
+        self._note_best(p.outcome, p.prop.state.rules)
         training = self.backend.observe(p.prop, p.outcome)
         if training is not None:
             self.store.add_training(training)
@@ -683,7 +716,7 @@ class _Driver:
                 design_hash=prop.state.key,
                 rule_names=tuple(names[i] for i in prop.state.rules),
                 rule_indices=prop.state.rules,
-                reward=outcome.reward,
+                reward=outcome.score,
                 reason=outcome.reason,
                 eval_seed=seed,
                 wall_time=wall,
@@ -693,6 +726,9 @@ class _Driver:
                     **{k: v for k, v in prop.info.items() if not k.startswith("_")},
                     **(extra or {}),
                 },
+                fidelity=outcome.fidelity,
+                screen_reward=outcome.screen_reward,
+                stopped_at=outcome.stopped_at,
             ),
             terrains,
         )

@@ -21,6 +21,7 @@ from datetime import UTC, datetime
 from typing import Any
 
 __all__ = [
+    "FIDELITIES",
     "IDENTITY_FIELDS",
     "Checkpoint",
     "EvaluationRecord",
@@ -30,6 +31,10 @@ __all__ = [
     "evaluator_key",
     "now_iso",
 ]
+
+
+#: what can have produced an evaluation's result (see :class:`EvaluationRecord`)
+FIDELITIES = ("full", "screen")
 
 
 def now_iso() -> str:
@@ -189,6 +194,14 @@ class EvaluationRecord:
     ``iteration`` is the backend iteration it belongs to (random and MCTS retry invalid designs
     within one iteration). ``reward`` is ``None`` for an invalid design, with ``reason``.
     ``reused_from`` is the eval_index whose stored result was reused instead of simulating.
+
+    ``fidelity`` says what produced ``reward``: ``"full"`` (a full evaluation; every store
+    without screening holds only these) or ``"screen"`` (a screening search found the design
+    not worth a full evaluation, so it has *no score*: ``reward`` is ``None`` and the
+    screening score is ``screen_reward``, with the reason it was screened out). A screened
+    evaluation that earned its full one is ``"full"`` and keeps both numbers; ``stopped_at``
+    is the control step an early stop ended the screening episode at. So whatever reads
+    ``reward`` (rankings, curves, reports) never sees a screening score.
     """
 
     eval_index: int
@@ -204,10 +217,18 @@ class EvaluationRecord:
     finished_at: str = field(default_factory=now_iso)
     reused_from: int | None = None
     info: dict[str, Any] = field(default_factory=dict)
+    fidelity: str = "full"
+    screen_reward: float | None = None
+    stopped_at: int | None = None
 
     @property
     def valid(self) -> bool:
         return self.reward is not None
+
+    @property
+    def screened_out(self) -> bool:
+        """A valid design the screen judged not worth a full evaluation (it has no score)."""
+        return self.fidelity == "screen" and self.screen_reward is not None
 
 
 def evaluator_key(identity: dict[str, Any]) -> str:

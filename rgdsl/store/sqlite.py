@@ -23,10 +23,19 @@ of, by :func:`~rgdsl.store.records.evaluator_key` and a terrain label) and ``ter
 transaction, so a SIGKILL never leaves a combined score without its parts. A one-terrain
 search's evaluation row is its terrain row too; the store writes that row itself.
 
-Schema 1 stores (before per-terrain results) stay readable: opened for writing (a resume,
-``rgc eval-store``) they are migrated in place in one transaction, filling the terrain rows
-from the evaluations; opened for reading they are left untouched and the same rows are built
-in temporary tables of the connection.
+Fidelity
+--------
+Schema 3 adds three columns to ``evaluations``: ``fidelity`` (``full``, or ``screen`` for a
+design a screening search never gave a full evaluation, whose ``reward`` is then NULL),
+``screen_reward`` and ``stopped_at`` (see :class:`~rgdsl.store.records.EvaluationRecord`).
+Only full-fidelity results become terrain rows, so nothing that reads scores meets a
+screening one. Every evaluation of an older store is a full one.
+
+Older stores stay readable: opened for writing (a resume, ``rgc eval-store``) they are
+migrated in place in one transaction (schema 1: the terrain rows filled from the evaluations;
+schema 1 and 2: the fidelity columns added, every row ``full``); opened for reading they are
+left untouched, the terrain rows built in temporary tables of the connection and the fidelity
+columns read as their defaults.
 """
 
 from __future__ import annotations
@@ -42,6 +51,7 @@ from typing import Any
 
 from rgdsl.diag import StoreError
 from rgdsl.store.records import (
+    FIDELITIES,
     Checkpoint,
     EvaluationRecord,
     SearchMeta,
@@ -52,10 +62,10 @@ from rgdsl.store.records import (
 
 __all__ = ["SCHEMA_VERSION", "Store"]
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 #: the schema versions this rgdsl opens (older ones are migrated, see the module docstring)
-READABLE_VERSIONS = (1, 2)
+READABLE_VERSIONS = (1, 2, 3)
 
 _TERRAIN_SCHEMA = """
 CREATE {temp}TABLE IF NOT EXISTS evaluators (
@@ -92,7 +102,10 @@ CREATE TABLE IF NOT EXISTS evaluations (
     worker TEXT NOT NULL DEFAULT '',
     finished_at TEXT NOT NULL,
     reused_from INTEGER,
-    info TEXT NOT NULL DEFAULT '{}'
+    info TEXT NOT NULL DEFAULT '{}',
+    fidelity TEXT NOT NULL DEFAULT 'full',
+    screen_reward REAL,
+    stopped_at INTEGER
 );
 CREATE INDEX IF NOT EXISTS evaluations_cache ON evaluations (design_hash, eval_seed);
 CREATE TABLE IF NOT EXISTS checkpoints (
@@ -115,7 +128,14 @@ _READ_ERRORS = (sqlite3.DatabaseError, UnicodeDecodeError)
 
 _EVAL_COLUMNS = (
     "eval_index, iteration, design_hash, rule_names, rule_indices, reward, reason, eval_seed, "
-    "wall_time, worker, finished_at, reused_from, info"
+    "wall_time, worker, finished_at, reused_from, info, fidelity, screen_reward, stopped_at"
+)
+#: the columns schema 3 added to ``evaluations``, and how a read of an older store fills them
+_FIDELITY_COLUMNS = {"fidelity": "'full'", "screen_reward": "NULL", "stopped_at": "NULL"}
+#: ``_EVAL_COLUMNS`` as a SELECT of a schema 1 or 2 store opened for reading
+_OLD_EVAL_SELECT = _EVAL_COLUMNS.replace(
+    ", fidelity, screen_reward, stopped_at",
+    "".join(f", {v} AS {k}" for k, v in _FIDELITY_COLUMNS.items()),
 )
 _TRAINING_COLUMNS = "iteration, loss, prediction_error, epsilon"
 _TERRAIN_COLUMNS = (
@@ -138,6 +158,16 @@ _TERRAIN_SELECT = (
 )
 #: the tables a schema 1 store has
 _V1_TABLES = ("meta", "evaluations", "checkpoints", "training")
+
+
+def _expected_tables(version: Any) -> dict[str, tuple[str, ...]]:
+    """The tables and columns a store of schema ``version`` must have."""
+    tables = dict(_TABLES) if version != 1 else {t: _TABLES[t] for t in _V1_TABLES}
+    if version in (1, 2):
+        tables["evaluations"] = tuple(
+            c for c in _TABLES["evaluations"] if c not in _FIDELITY_COLUMNS
+        )
+    return tables
 
 
 def _lock(path: Path) -> int | None:
@@ -210,6 +240,7 @@ class Store:
         self._lock_fd = lock_fd
         self._keep_checkpoints = 2
         self._own_key: tuple[str | None] | None = None  # see _single_terrain_key
+        self._eval_select = _EVAL_COLUMNS  # an old store read without migrating: its defaults
 
     # -- opening ------------------------------------------------------------------------
 
@@ -278,7 +309,7 @@ class Store:
                     f"Pass the .sqlite file written by `rgc search --store`."
                 )
             version = store._meta_value("schema_version")
-            expected = _TABLES if version != 1 else {t: _TABLES[t] for t in _V1_TABLES}
+            expected = _expected_tables(version)
             for table, columns in expected.items():
                 if table not in tables:
                     raise StoreError(
@@ -306,8 +337,8 @@ class Store:
                     f"that wrote it, or start a new search with a different --store."
                 )
             meta = store.meta  # validate now rather than on first use
-            if version == 1:
-                store._migrate(meta, temporary=not write)
+            if version != SCHEMA_VERSION:
+                store._migrate(version, meta, temporary=not write)
         except _READ_ERRORS as err:
             store.close()
             raise _wrap(path, err) from err
@@ -434,7 +465,7 @@ class Store:
         parts (an evaluation reused from an earlier one has none: the earlier one's rows are
         the same results).
         """
-        if not terrains:
+        if not terrains and rec.fidelity == "full":  # a screening score is no terrain result
             key = self._single_terrain_key()
             if key is not None:
                 terrains = (
@@ -465,11 +496,14 @@ class Store:
             rec.finished_at,
             rec.reused_from,
             json.dumps(rec.info, sort_keys=True, default=float),
+            rec.fidelity,
+            rec.screen_reward,
+            rec.stopped_at,
         )
         with self._transaction():
             self._conn.execute(
                 f"INSERT OR IGNORE INTO evaluations ({_EVAL_COLUMNS}) "
-                f"VALUES ({', '.join('?' * 13)})",
+                f"VALUES ({', '.join('?' * 16)})",
                 values,
             )
             for part in terrains:
@@ -478,7 +512,8 @@ class Store:
     def iter_evaluations(self, *, start: int = 0) -> Iterator[EvaluationRecord]:
         """Evaluations with ``eval_index >= start`` in index order (lazily)."""
         for row in self._rows(
-            f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE eval_index >= ? ORDER BY eval_index",
+            f"SELECT {self._eval_select} FROM evaluations WHERE eval_index >= ? "
+            "ORDER BY eval_index",
             (start,),
         ):
             yield _record(self.path, row)
@@ -490,7 +525,7 @@ class Store:
         """An earlier evaluation of the same design with the same seed (this store's terrain
         and evaluator config are fixed), if any."""
         row = self._one(
-            f"SELECT {_EVAL_COLUMNS} FROM evaluations WHERE design_hash = ? AND eval_seed = ? "
+            f"SELECT {self._eval_select} FROM evaluations WHERE design_hash = ? AND eval_seed = ? "
             "ORDER BY eval_index LIMIT 1",
             (design_hash, eval_seed),
         )
@@ -570,10 +605,10 @@ class Store:
         )
         return None if row is None else _terrain_record(self.path, row)
 
-    def _migrate(self, meta: SearchMeta, *, temporary: bool) -> None:
-        """Bring a schema 1 store to schema 2: its evaluations become its one terrain's
-        results. In place, in one transaction (a kill leaves schema 1), when writing; in
-        temporary tables that only this connection sees when reading."""
+    def _migrate(self, version: int, meta: SearchMeta, *, temporary: bool) -> None:
+        """Bring a schema 1 or 2 store to schema 3 (module docstring). In place, in one
+        transaction (a kill leaves the old schema), when writing; when reading, in temporary
+        tables that only this connection sees, and a SELECT that fills the new columns."""
         (terrain, identity), *_ = meta.terrain_evaluators()
         key = evaluator_key(identity)
         fill = (
@@ -582,16 +617,25 @@ class Store:
             f"finished_at FROM main.evaluations ORDER BY eval_index"
         )
         if temporary:
-            for statement in filter(str.strip, _TERRAIN_SCHEMA.format(temp="TEMP ").split(";")):
-                self._conn.execute(statement)
-            _register(self._conn, self.path, terrain, identity, db="temp.")
-            self._conn.execute(fill.format(db="temp."), (key,))
+            if version == 1:
+                schema = _TERRAIN_SCHEMA.format(temp="TEMP ")
+                for statement in filter(str.strip, schema.split(";")):
+                    self._conn.execute(statement)
+                _register(self._conn, self.path, terrain, identity, db="temp.")
+                self._conn.execute(fill.format(db="temp."), (key,))
+            self._eval_select = _OLD_EVAL_SELECT
             return
         with self._transaction():
-            for statement in filter(str.strip, _TERRAIN_SCHEMA.format(temp="").split(";")):
-                self._conn.execute(statement)
-            _register(self._conn, self.path, terrain, identity)
-            self._conn.execute(fill.format(db="main."), (key,))
+            if version == 1:
+                for statement in filter(str.strip, _TERRAIN_SCHEMA.format(temp="").split(";")):
+                    self._conn.execute(statement)
+                _register(self._conn, self.path, terrain, identity)
+                self._conn.execute(fill.format(db="main."), (key,))
+            self._conn.execute(
+                "ALTER TABLE evaluations ADD COLUMN fidelity TEXT NOT NULL DEFAULT 'full'"
+            )
+            self._conn.execute("ALTER TABLE evaluations ADD COLUMN screen_reward REAL")
+            self._conn.execute("ALTER TABLE evaluations ADD COLUMN stopped_at INTEGER")
             self._conn.execute(
                 "UPDATE meta SET value = ? WHERE key = 'schema_version'",
                 (json.dumps(SCHEMA_VERSION),),
@@ -856,9 +900,18 @@ def _record(path: Path, row: tuple[Any, ...]) -> EvaluationRecord:
             finished_at=_text(row[10], "finished_at"),
             reused_from=None if row[11] is None else _int(row[11], "reused_from"),
             info=_json_object(row[12], "info"),
+            fidelity=_fidelity(row[13]),
+            screen_reward=None if row[14] is None else _real(row[14], "screen_reward"),
+            stopped_at=None if row[15] is None else _int(row[15], "stopped_at"),
         )
     except _Bad as err:
         raise _damaged_row(path, "evaluations", "eval_index", row[0], err) from None
+
+
+def _fidelity(value: Any) -> str:
+    if value not in FIDELITIES:
+        raise _Bad(f"column 'fidelity' holds {_show(value)}, not one of {', '.join(FIDELITIES)}")
+    return value
 
 
 def _damaged_row(path: Path, table: str, key: str, value: Any, err: _Bad) -> StoreError:

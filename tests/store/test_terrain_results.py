@@ -194,7 +194,7 @@ def test_a_schema_1_store_opened_for_writing_is_migrated_in_place(tmp_path: Path
         assert resumed
         store.add_evaluation(_rec(3, "h2", 5.0))
     with Store.open(path) as store:
-        assert store._meta_value("schema_version") == 2
+        assert store._meta_value("schema_version") == 3
         assert _terrain_rows(store) == [*EXPECTED_V1_ROWS, ("h2", "flat", 5.0, "", 3, 0.0)]
 
 
@@ -219,10 +219,10 @@ def test_a_store_of_a_newer_schema_is_refused_with_the_versions(tmp_path: Path) 
     path = tmp_path / "r.sqlite"
     Store.create(path, _meta()).close()
     conn = sqlite3.connect(path)
-    conn.execute("UPDATE meta SET value = '3' WHERE key = 'schema_version'")
+    conn.execute("UPDATE meta SET value = '4' WHERE key = 'schema_version'")
     conn.commit()
     conn.close()
-    with pytest.raises(StoreError, match="results store schema 3, this rgdsl reads 1, 2"):
+    with pytest.raises(StoreError, match="results store schema 4, this rgdsl reads 1, 2, 3"):
         Store.open(path)
 
 
