@@ -20,9 +20,10 @@ found, so a change of numerics is judged on its learning curve and not only on i
 Variants: ``float32`` and ``float64`` (GHS's ``dtype``), and ``before``: float64 with the
 search as it was before issue 14 (the network's full ``forward``, with its two unused
 DiffPool losses; no GNN inputs kept with a proposal; a design space that matches every rule
-again for each step), patched back in here so that before and after run in one process on
-one machine load. ``before`` and ``float64`` must
-propose the same designs (the changes are exact). The variants alternate per seed, so the
+again for each step and builds the robot for every GNN input; next states cached only for a
+state reached by the same rules), patched back in here so that before and after run in one
+process on one machine load. ``before`` and ``float64`` must propose the same designs (the
+changes are exact). The variants alternate per seed, so the
 load hits all alike; the load average is printed with the table. Run:
 
     nice -n 10 .venv/bin/python benchmarks/bench_ghs_overhead.py --iterations 40 --seeds 0 1
@@ -42,12 +43,18 @@ import numpy as np
 
 from rgdsl import derive
 from rgdsl.lang import load_grammar
+from rgdsl.robot.build import build_robot
 from rgdsl.search import DesignState, GrammarSpace, Outcome
 from rgdsl.search.ghs import GHSConfig, GHSSearch
+from rgdsl.search.ghs.features import robot_features
 
 
 class BeforeSpace(GrammarSpace):
-    """The design space before issue 14: every step matched its rule again in full."""
+    """The design space before issue 14: every step matched its rule again in full, and the
+    GNN inputs came from the built robot."""
+
+    def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
+        return robot_features(build_robot(state.graph), self._labels)
 
     def actions(self, state: DesignState) -> list[int]:
         if state.depth >= self.max_depth:
@@ -60,6 +67,20 @@ class BeforeSpace(GrammarSpace):
             state.graph, rule, derive.applicable_matches(rule, state.graph)[0]
         )
         return DesignState(graph, (*state.rules, action), derive.canonical_hash(graph))
+
+
+def children_before(search: GHSSearch, state: DesignState) -> list[DesignState]:
+    """GHS's next states before issue 14: cached only for a state reached by the same rules."""
+    hit = search._transitions.get(state.key)
+    if hit is not None and hit[0].rules == state.rules:
+        search._transitions.move_to_end(state.key)
+        return hit[1]
+    nexts = [search.space.step(state, a) for a in search.space.actions(state)]
+    nexts = [n for n in nexts if search._finishable(n)]
+    search._transitions[state.key] = (state, nexts)
+    if len(search._transitions) > search.config.transition_cache:
+        search._transitions.popitem(last=False)
+    return nexts
 
 
 def synthetic_reward(space: GrammarSpace, state: Any) -> float:
@@ -80,6 +101,10 @@ def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
         model = search.model
         model.value = lambda x, adj, mask=None: type(model).forward(model, x, adj, mask)[0]
         search._keep_features = lambda walk: None
+        search._children = lambda state: children_before(search, state)
+        # learning drew its inputs from the design phase's cache, re-deriving evicted states
+        search._pool_input = lambda key, rules: search._feature(key, None, rules)
+        search._keep_pool_input = lambda key, inputs: inputs
     design, learn, losses, errors, rewards, keys = [], [], [], [], [], []
     for _ in range(iterations):
         start = time.process_time()

@@ -215,6 +215,46 @@ def test_learning_never_re_derives_a_proposed_designs_states(
             search.observe(p, toy_reward(p.state))
 
 
+def test_a_design_phase_does_not_evict_the_pools_inputs(
+    space: ToySpace, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The design phase's cache (here one entry) churns through every next state it scores;
+    the learning phase keeps the pool's inputs apart, so it never re-derives them."""
+    from rgdsl.search.ghs import ghs as ghs_module
+
+    search = _ghs(space, feature_cache=1)
+    for _ in range(4):
+        p = search.propose()
+        search.observe(p, toy_reward(p.state))
+    search.propose()
+
+    def no_replay(*_: object) -> None:
+        raise AssertionError("the learning phase re-derived a pool state")
+
+    monkeypatch.setattr(ghs_module, "replay", no_replay)
+    search.train()
+
+
+def test_kept_pool_inputs_train_exactly_as_re_derived_ones(
+    space: ToySpace, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The pool's kept inputs (adjacency as bool) are the features bit for bit: a search
+    that keeps none and re-derives every state learns the same weights."""
+    from rgdsl.search.ghs import ghs as ghs_module
+
+    def run(feature_cache: int) -> list[torch.Tensor]:
+        search = _ghs(space, opt_iter=3, feature_cache=feature_cache)
+        for _ in range(5):
+            p = search.propose()
+            search.observe(p, toy_reward(p.state))
+        return [t.clone() for t in search.model.parameters()]
+
+    kept = run(20_000)
+    monkeypatch.setattr(ghs_module, "POOL_INPUTS", 0)
+    re_derived = run(0)
+    assert all(torch.equal(a, b) for a, b in zip(kept, re_derived, strict=True))
+
+
 def _prefer_unfinished(search: GHSSearch) -> None:
     """A value function that rates every unfinished state above every finished one."""
     search.predict = lambda states: [0.0 if "S" not in s.graph else 1.0 for s in states]

@@ -86,6 +86,9 @@ WALKS_PER_PROPOSAL = 2
 DISTINCT_ROUNDS = 3
 #: at most this many graphs per forward pass (a -j 128 design phase scores ~10^5 at once)
 FORWARD_CHUNK = 4096
+#: training-pool states whose GNN inputs are kept (about 10 kB each for standard-grammar
+#: designs; a 2000-iteration run pools some 60,000), apart from the design phase's cache
+POOL_INPUTS = 50_000
 
 
 @dataclass(frozen=True)
@@ -154,10 +157,10 @@ class GHSSearch(SearchBackend):
         self.vhat: dict[str, float] = {}
         self.pool: deque[tuple[str, tuple[int, ...]]] = deque(maxlen=cfg.states_pool_capacity)
         self._features: OrderedDict[str, tuple[torch.Tensor, torch.Tensor]] = OrderedDict()
-        self._transitions: OrderedDict[str, tuple[tuple[int, ...], list[DesignState]]] = (
-            OrderedDict()
-        )
+        self._transitions: OrderedDict[str, tuple[DesignState, list[DesignState]]] = OrderedDict()
         self._values: dict[str, float] = {}  # V under the current weights (cleared on training)
+        # the pool's GNN inputs, adjacency as bool (see _pool_input)
+        self._pool_inputs: OrderedDict[str, tuple[torch.Tensor, torch.Tensor]] = OrderedDict()
         self.invalid_candidates = 0
         self._pending = 0
         self.workers = 1  # -j: proposals per design phase, outcomes per learning phase
@@ -296,14 +299,25 @@ class GHSSearch(SearchBackend):
 
     def _children(self, state: DesignState) -> list[DesignState]:
         """Every next state of ``state``, in action order (cached: rewriting is deterministic,
-        and a greedy walk that ends incomplete is regenerated along the same path)."""
+        and a greedy walk that ends incomplete is regenerated along the same path).
+
+        A state reached by other rules (as many) is served from the cache too when its graph
+        is the cached one node for node and edge for edge (rule orders that commute often
+        build the same graph): its next graphs are then the same, only their rules differ.
+        The same *design* with nodes in another order is not enough, since a step applies a
+        rule at its first match in node order."""
         hit = self._transitions.get(state.key)
-        if hit is not None and hit[0] == state.rules:
-            self._transitions.move_to_end(state.key)
-            return hit[1]
+        if hit is not None:
+            seen, nexts = hit
+            if seen.rules == state.rules:
+                self._transitions.move_to_end(state.key)
+                return nexts
+            if seen.depth == state.depth and _same_graph(seen.graph, state.graph):
+                self._transitions.move_to_end(state.key)
+                return [DesignState(n.graph, (*state.rules, n.rules[-1]), n.key) for n in nexts]
         nexts = [self.space.step(state, a) for a in self.space.actions(state)]
         nexts = [n for n in nexts if self._finishable(n)]
-        self._transitions[state.key] = (state.rules, nexts)
+        self._transitions[state.key] = (state, nexts)
         if len(self._transitions) > self.config.transition_cache:
             self._transitions.popitem(last=False)
         return nexts
@@ -403,7 +417,12 @@ class GHSSearch(SearchBackend):
         reward = outcome.reward if outcome.valid else cfg.invalid_reward
         for key, rules in proposal.info["_trajectory"]:
             if key not in self.vhat:
+                if len(self.pool) == self.pool.maxlen:  # the FIFO pool forgets its oldest
+                    self._pool_inputs.pop(self.pool[0][0], None)
                 self.pool.append((key, rules))
+                inputs = self._features.get(key)  # a proposal's derivation is kept there
+                if inputs is not None:
+                    self._keep_pool_input(key, inputs)
                 self.vhat[key] = reward
             else:
                 self.vhat[key] = max(self.vhat[key], reward)
@@ -428,14 +447,43 @@ class GHSSearch(SearchBackend):
         for _ in range(cfg.opt_iter):
             m = min(len(pool), cfg.batch_size)
             picks = self.rng.choice(len(pool), size=m, replace=False)
-            items = [(pool[j][0], None, pool[j][1]) for j in picks]
-            target = torch.tensor([self.vhat[k] for k, _, _ in items], dtype=self.dtype)
+            items = [pool[j] for j in picks]
+            target = torch.tensor([self.vhat[k] for k, _ in items], dtype=self.dtype)
+            x, adj, mask = pad_batch([self._pool_input(k, r) for k, r in items], self.dtype)
             self.optimizer.zero_grad()
-            loss = torch.nn.functional.mse_loss(self._forward(items), target)
+            loss = torch.nn.functional.mse_loss(self.model.value(x, adj, mask), target)
             loss.backward()
             self.optimizer.step()
             losses.append(float(loss.detach()))
         return float(np.mean(losses)) if losses else 0.0
+
+    def _pool_input(self, key: str, rules: tuple[int, ...]) -> tuple[torch.Tensor, torch.Tensor]:
+        """A pool state's GNN inputs, kept apart from the design phase's cache: one design
+        phase scores some 10^4 next states, which pushed the pool's states out of a shared
+        cache, so every learning step re-derived most of its batch from the rules (about
+        half of a learning phase)."""
+        hit = self._pool_inputs.get(key)
+        if hit is not None:
+            self._pool_inputs.move_to_end(key)
+            return hit
+        hit = self._features.get(key)
+        if hit is None:
+            x, adj = self.space.features(replay(self.space, rules))
+            hit = (torch.as_tensor(x, dtype=self.dtype), torch.as_tensor(adj, dtype=self.dtype))
+        return self._keep_pool_input(key, hit)
+
+    def _keep_pool_input(
+        self, key: str, inputs: tuple[torch.Tensor, torch.Tensor]
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Keep ``inputs`` for a pool state; a 0/1 adjacency as bool (exact, an eighth of the
+        memory; padding converts it back)."""
+        x, adj = inputs
+        if bool(((adj == 0) | (adj == 1)).all()):
+            adj = adj != 0
+        self._pool_inputs[key] = (x, adj)
+        if len(self._pool_inputs) > POOL_INPUTS:
+            self._pool_inputs.popitem(last=False)
+        return x, adj
 
     def metrics(self) -> dict[str, float]:
         eps, eps_sample = self.epsilons()
@@ -516,6 +564,7 @@ class GHSSearch(SearchBackend):
         self._unlearned = unlearned
         self._last_loss = last_loss
         self._values.clear()
+        self._pool_inputs.clear()
 
     def _queued(self, item: Any, where: str, nrules: int) -> tuple[DesignState, dict[str, Any]]:
         """A designed proposal not yet sent out, rebuilt from its rules (its derivation's
@@ -540,6 +589,18 @@ class GHSSearch(SearchBackend):
                 info[k] = ck.as_float(value, f"{where}.{k}", nonfinite=True)
         info["_trajectory"] = [(s.key, s.rules) for s in walk]
         return walk[-1], info
+
+
+def _same_graph(a: Any, b: Any) -> bool:
+    """True when two design graphs are equal node for node and edge for edge (ids, keys,
+    labels, names): everything rewriting reads, so their next states are equal too. Graphs
+    that are not networkx graphs (a toy space's) are never taken as equal."""
+    if a is b:
+        return True
+    try:
+        return a._node == b._node and a._succ == b._succ
+    except AttributeError:
+        return False
 
 
 #: a queued proposal's info fields, as checkpointed
