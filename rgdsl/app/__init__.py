@@ -6,7 +6,8 @@ once, so a script and the command line cannot disagree: which file a grammar arg
 (:mod:`~rgdsl.app.grammars`), which design a command line describes
 (:mod:`~rgdsl.app.designs`), how text settings become typed configs
 (:mod:`~rgdsl.app.assignments`), what a search evaluates and when stored results may be reused
-(:mod:`~rgdsl.app.evaluator`), how a search job is assembled and resumed
+(:mod:`~rgdsl.app.evaluator`), which designs a screening search evaluates in full
+(:mod:`~rgdsl.app.screening`), how a search job is assembled and resumed
 (:mod:`~rgdsl.app.search_job`, several terrains: :mod:`~rgdsl.app.multi_terrain`), which
 counting method answers (:mod:`~rgdsl.app.counting`), how a store's designs rank
 (:mod:`~rgdsl.app.ranking`), what a result's replay shows (:mod:`~rgdsl.app.replays`) and
