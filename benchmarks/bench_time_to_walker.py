@@ -12,8 +12,17 @@ only where it is known, else what it exceeds.
 
 Variants (``--variants``), each over ``--seeds``:
 
+- ``ghs-screen``: GHS whose evaluator screens every candidate (``rgdsl.app.screening``: the
+  ``--screen-profile``, quick, its episode stopped after ``--stop-after`` 16 of its 48 control
+  steps when the running reward is below the bar, the default bar: at least 4.01 and at most
+  0.2 below the best screening score so far) and confirms at the full profile only those
+  that reach it;
+- ``random-screen``: random search with the same screening;
 - ``ghs``: GHS, every candidate evaluated at the full profile;
 - ``random``: random search, every candidate evaluated at the full profile.
+
+A screened-out design has no full-profile reward (the store keeps its screening score
+apart), so only a confirmed design can be the walker.
 
 GHS's ε schedule (``num_iterations``) is fixed per variant (``--ghs-schedule``), not tied to
 the cap, so a run continued with a larger cap is the same search.
@@ -55,15 +64,20 @@ ITERATIONS = 100_000
 
 @dataclass(frozen=True)
 class Variant:
-    """One way of searching: a backend and its options."""
+    """One way of searching: a backend, its ε schedule and its screening."""
 
     backend: str
-    #: GHS ε schedule length (num_iterations) unless --ghs-schedule says otherwise
+    #: GHS ε schedule length (num_iterations) unless --ghs-schedule says otherwise: about
+    #: the iterations a 30 CPU-minute cap affords at the variant's cost per iteration
     schedule: int | None = None
+    #: whether the evaluator screens (--screen-profile, --stop-after; the default bar)
+    screened: bool = False
 
 
 VARIANTS: dict[str, Variant] = {
-    "ghs": Variant("ghs", schedule=40),
+    "ghs-screen": Variant("ghs", schedule=150, screened=True),
+    "random-screen": Variant("random", screened=True),
+    "ghs": Variant("ghs", schedule=25),
     "random": Variant("random"),
 }
 
@@ -81,10 +95,13 @@ def identity(name: str, seed: int, args: argparse.Namespace) -> dict[str, Any]:
     }
     if variant.backend == "ghs":
         out["schedule"] = args.ghs_schedule or variant.schedule
+    if variant.screened:
+        out["screening"] = {"profile": args.screen_profile, "stop_after": args.stop_after}
     return out
 
 
 def request_for(name: str, seed: int, args: argparse.Namespace, store: Path) -> Any:
+    from rgdsl.app.screening import Screening
     from rgdsl.app.search_job import SearchRequest
 
     variant = VARIANTS[name]
@@ -101,13 +118,14 @@ def request_for(name: str, seed: int, args: argparse.Namespace, store: Path) -> 
         profile=args.profile,
         options=options,
         store_path=store,
+        screening=Screening(**ident["screening"]) if variant.screened else None,
     )
 
 
 def score(record: Any) -> float | None:
-    """A stored evaluation's full-profile reward: the store's ``reward`` is only ever a
-    full-fidelity score (``None`` for an invalid or a screened-out design)."""
-    return record.reward
+    """A stored evaluation's full-profile reward (``None``: invalid, or screened out, when
+    the store keeps only the screening score, apart)."""
+    return record.reward if record.fidelity == "full" else None
 
 
 def load_run(path: Path) -> dict[str, Any] | None:
@@ -247,15 +265,18 @@ def print_tables(rows: list[dict[str, Any]], args: argparse.Namespace) -> None:
         f"\n{args.grammar} on {args.terrain}: CPU-minutes until the first design with "
         f"{args.profile}-profile reward >= {args.threshold}, cap {args.cap:g} CPU-min per run"
     )
-    print("| variant | seed | CPU-min to walker | evaluations | best reward | CPU-min spent |")
-    print("|---|---|---|---|---|---|")
+    print(
+        f"| variant | seed | CPU-min to walker | evaluations | at {args.profile} profile "
+        f"| best {args.profile} reward | CPU-min spent |"
+    )
+    print("|---|---|---|---|---|---|---|")
     for r in rows:
         found = mins(r["minutes"]) if r["minutes"] is not None else f"> {args.cap:g}"
         if not r["complete"]:
             found = f"unfinished (> {mins(r['spent_min'])})"
         best = "-" if r["best"] is None else f"{r['best']:.3f}"
         print(
-            f"| {r['variant']} | {r['seed']} | {found} | {r['evaluations']} | {best} "
+            f"| {r['variant']} | {r['seed']} | {found} | {r['evaluations']} | {r['full']} | {best} "
             f"| {mins(r['spent_min'])} |"
         )
     print("\n| variant | runs | walkers | median CPU-min | range CPU-min |")
@@ -282,6 +303,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--terrain", default="flat")
     parser.add_argument("--profile", default="paper", help="the profile a walker is judged by")
     parser.add_argument("--threshold", type=float, default=5.5)
+    parser.add_argument(
+        "--screen-profile", default="quick", help="the screened variants' screening profile"
+    )
+    parser.add_argument(
+        "--stop-after",
+        type=int,
+        default=16,
+        help="control steps a screening episode runs before it may be stopped (0: never)",
+    )
     parser.add_argument("--cap", type=float, default=30.0, help="CPU-minutes per run")
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
@@ -290,6 +320,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--results", type=Path, default=RESULTS)
     parser.add_argument("--no-run", action="store_true", help="print what is saved; run nothing")
     args = parser.parse_args(argv)
+    if args.stop_after == 0:
+        args.stop_after = None
 
     print(f"load average at the start: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     folder = args.results
