@@ -132,19 +132,54 @@ def test_a_float64_checkpoint_is_refused_by_a_float32_search_naming_the_setting(
         _ghs(space, dtype="float32").restore(old.checkpoint())
 
 
-def test_checkpoint_restores_an_identical_search(space: ToySpace) -> None:
-    a = _ghs(space, seed=3)
+def _with_adam_setting(blob: bytes, name: str, value: object) -> bytes:
+    import json
+
+    data = json.loads(blob)
+    data["state"]["optimizer"]["param_groups"][0][name] = value
+    return json.dumps(data).encode()
+
+
+def test_a_float32_checkpoint_from_before_the_fused_kernel_resumes_on_it(
+    space: ToySpace,
+) -> None:
+    """float32 now runs Adam's fused kernel; a checkpoint written by the loop (fused None)
+    still loads, and the resumed search keeps the fused kernel."""
+    old = _ghs(space, dtype="float32")
+    p = old.propose()
+    old.observe(p, toy_reward(p.state))
+    resumed = _ghs(space, dtype="float32")
+    resumed.restore(_with_adam_setting(old.checkpoint(), "fused", None))
+    assert resumed.optimizer.param_groups[0]["fused"] is True
+    assert resumed.iterations_done == 1
+
+
+def test_a_checkpoint_cannot_switch_on_an_adam_hyperparameter(space: ToySpace) -> None:
+    from rgdsl.search.checkpoint import CheckpointError
+
+    old = _ghs(space)
+    p = old.propose()
+    old.observe(p, toy_reward(p.state))
+    with pytest.raises(CheckpointError, match=r"\['capturable'\]: True"):
+        _ghs(space).restore(_with_adam_setting(old.checkpoint(), "capturable", True))
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_checkpoint_restores_an_identical_search_in_either_dtype(
+    space: ToySpace, dtype: str
+) -> None:
+    """Exactly: the same proposals, predictions and losses as the uninterrupted search."""
+    a = _ghs(space, seed=3, dtype=dtype)
     for _ in range(4):
         p = a.propose()
         a.observe(p, toy_reward(p.state))
-    b = _ghs(space, seed=11)
+    b = _ghs(space, seed=11, dtype=dtype)
     b.restore(a.checkpoint())
     for _ in range(3):
         pa, pb = a.propose(), b.propose()
         assert pa.state.rules == pb.state.rules
-        assert pa.info["predicted"] == pytest.approx(pb.info["predicted"])
-        a.observe(pa, toy_reward(pa.state))
-        b.observe(pb, toy_reward(pb.state))
+        assert pa.info["predicted"] == pb.info["predicted"]
+        assert a.observe(pa, toy_reward(pa.state)) == b.observe(pb, toy_reward(pb.state))
 
 
 def test_value_net_is_invariant_to_node_order() -> None:

@@ -153,7 +153,10 @@ class GHSSearch(SearchBackend):
         with torch.random.fork_rng():
             torch.manual_seed(seed)
             self.model = ValueNet(space.feature_width, max_nodes=cfg.max_nodes).to(self.dtype)
-        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
+        # float32 runs Adam's fused kernel (one call per step instead of ~10 per parameter;
+        # last-bit differences, measured with the dtype); float64 keeps the original's loop
+        fused = True if cfg.dtype == "float32" else None
+        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.lr, fused=fused)
         self.vhat: dict[str, float] = {}
         self.pool: deque[tuple[str, tuple[int, ...]]] = deque(maxlen=cfg.states_pool_capacity)
         self._features: OrderedDict[str, tuple[torch.Tensor, torch.Tensor]] = OrderedDict()
@@ -603,6 +606,8 @@ def _same_graph(a: Any, b: Any) -> bool:
         return False
 
 
+#: Adam's settings that choose its kernel, not its hyperparameters (see _optimizer_state)
+_KERNEL = ("fused", "foreach")
 #: a queued proposal's info fields, as checkpointed
 _QUEUED = ("epsilon", "epsilon_sample", "candidates", "predicted", "designed_together")
 
@@ -652,8 +657,9 @@ def _optimizer_state(
     """Adam's saved ``state_dict``: for each trained parameter its step count (a float32
     scalar >= 1) and moments (dtype and shape of the parameter; second moments >= 0). The
     hyperparameters come from the search's config (which the store's meta pins), so saved ones
-    must equal the live optimizer's: a checkpoint cannot switch on ``fused`` or
-    ``capturable``, say."""
+    must equal the live optimizer's: a checkpoint cannot switch on ``capturable``, say. Which
+    kernel runs the update (``fused``, ``foreach``) is the search's own choice by dtype and
+    not restored: a float32 checkpoint from before float32 ran the fused kernel resumes on it."""
     saved = ck.as_dict(value, "state.optimizer")
     groups = ck.as_list(
         ck.field(saved, "param_groups", "state.optimizer"),
@@ -665,7 +671,7 @@ def _optimizer_state(
         group = ck.as_dict(group, where)
         for k, v in group.items():  # settings only one torch version has are left out
             mine = list(live[k]) if isinstance(live.get(k), tuple) else live.get(k)
-            if k in live and v != mine:
+            if k in live and v != mine and k not in _KERNEL:
                 raise ck.CheckpointError(
                     f"{where}[{k!r}]: {v!r}, but this search's optimizer has {mine!r}"
                 )
