@@ -110,6 +110,20 @@ def run(args: argparse.Namespace, seed: int, variant: str) -> dict[str, Any]:
     return figures
 
 
+def kept(args: argparse.Namespace, seed: int, above: float) -> tuple[int, int]:
+    """Of the designs the plain run scored at least ``above``, how many the screened run also
+    scored in full (random search: both runs evaluate the same designs with the same seeds)."""
+    from rgdsl.store import Store
+
+    def rows(variant: str) -> dict[tuple[str, int], Any]:
+        with Store.open(args.results / f"s{seed}-{variant}.sqlite") as store:
+            return {(r.design_hash, r.eval_seed): r for r in store.iter_evaluations()}
+
+    plain, screened = rows("plain"), rows("screened")
+    good = [k for k, r in plain.items() if r.reward is not None and r.reward >= above]
+    return sum(k in screened and screened[k].fidelity == "full" for k in good), len(good)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -123,6 +137,12 @@ def main() -> None:
     p.add_argument("--floor", type=float, default=4.01)
     p.add_argument("--margin", type=float, default=0.2)
     p.add_argument("--results", type=Path, default=REPO / "benchmarks" / "results" / "screening")
+    p.add_argument(
+        "--moving",
+        type=float,
+        default=4.05,
+        help="'kept' counts the plain run's designs scoring at least this (random search)",
+    )
     args = p.parse_args()
     args.results.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -137,10 +157,13 @@ def main() -> None:
     )
     print(
         "| seed | best, plain | best, screened | same design | CPU s, plain | CPU s, screened "
-        "| saved | screened out (stopped) | evaluations |"
+        f"| saved | screened out (stopped) | evaluations | kept (plain >= {args.moving}) |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for seed, a, b in rows:
+        keep = (
+            "{} of {}".format(*kept(args, seed, args.moving)) if args.backend == "random" else "-"
+        )
         same = "yes" if a["best_design"] == b["best_design"] else "no"
         saved = 1.0 - b["cpu_s"] / a["cpu_s"]
         best_a = "-" if a["best"] is None else f"{a['best']:.4f}"
@@ -148,7 +171,7 @@ def main() -> None:
         print(
             f"| {seed} | {best_a} | {best_b} | {same} | {a['cpu_s']:.0f} | {b['cpu_s']:.0f} "
             f"| {saved:.0%} | {b['screened_out']} ({b['stopped']}) | {a['evaluations']} / "
-            f"{b['evaluations']} |"
+            f"{b['evaluations']} | {keep} |"
         )
     total_a = sum(a["cpu_s"] for _, a, _ in rows)
     total_b = sum(b["cpu_s"] for _, _, b in rows)

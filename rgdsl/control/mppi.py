@@ -41,14 +41,7 @@ from rgdsl.diag import ConfigError
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = [
-    "MPPI",
-    "MPPIController",
-    "StopRule",
-    "check_timestep",
-    "mppi_weights",
-    "run_episode",
-]
+__all__ = ["MPPI", "MPPIController", "check_timestep", "mppi_weights", "run_episode"]
 
 _DIVERGENCE_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADCTRL")
 

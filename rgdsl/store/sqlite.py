@@ -132,6 +132,12 @@ _EVAL_COLUMNS = (
 )
 #: the columns schema 3 added to ``evaluations``, and how a read of an older store fills them
 _FIDELITY_COLUMNS = {"fidelity": "'full'", "screen_reward": "NULL", "stopped_at": "NULL"}
+#: how a migration adds them (as the schema declares them)
+_FIDELITY_DDL = {
+    "fidelity": "TEXT NOT NULL DEFAULT 'full'",
+    "screen_reward": "REAL",
+    "stopped_at": "INTEGER",
+}
 #: ``_EVAL_COLUMNS`` as a SELECT of a schema 1 or 2 store opened for reading
 _OLD_EVAL_SELECT = _EVAL_COLUMNS.replace(
     ", fidelity, screen_reward, stopped_at",
@@ -631,11 +637,10 @@ class Store:
                     self._conn.execute(statement)
                 _register(self._conn, self.path, terrain, identity)
                 self._conn.execute(fill.format(db="main."), (key,))
-            self._conn.execute(
-                "ALTER TABLE evaluations ADD COLUMN fidelity TEXT NOT NULL DEFAULT 'full'"
-            )
-            self._conn.execute("ALTER TABLE evaluations ADD COLUMN screen_reward REAL")
-            self._conn.execute("ALTER TABLE evaluations ADD COLUMN stopped_at INTEGER")
+            have = {r[1] for r in self._conn.execute("PRAGMA table_info(evaluations)")}
+            for column, kind in _FIDELITY_DDL.items():
+                if column not in have:  # a store may have some (written, then rolled back)
+                    self._conn.execute(f"ALTER TABLE evaluations ADD COLUMN {column} {kind}")
             self._conn.execute(
                 "UPDATE meta SET value = ? WHERE key = 'schema_version'",
                 (json.dumps(SCHEMA_VERSION),),
