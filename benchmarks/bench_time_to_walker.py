@@ -297,6 +297,45 @@ def print_tables(rows: list[dict[str, Any]], args: argparse.Namespace) -> None:
         print(f"({len(skipped)} unfinished run(s) left out of the summary: rerun to continue)")
 
 
+COLORS = {"ghs-screen": "C0", "random-screen": "C2", "ghs": "C9", "random": "C8"}
+
+
+def plot(saved: list[dict[str, Any]], args: argparse.Namespace) -> None:
+    """Each run's best full-profile reward so far against its CPU-minutes."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    labelled: set[str] = set()
+    for run in saved:
+        name = run["identity"]["variant"]
+        xs, ys, best = [], [], None
+        for t in (Tick.from_dict(d) for d in run["ticks"]):
+            if t.score is not None and (best is None or t.score > best):
+                best = t.score
+                xs.append(t.cpu_s / 60)
+                ys.append(best)
+        if not xs:
+            continue
+        xs.append(min(run.get("cpu_s", 0.0), args.cap * 60) / 60)
+        ys.append(ys[-1])
+        label = None if name in labelled else name
+        labelled.add(name)
+        ax.step(xs, ys, where="post", color=COLORS.get(name), label=label, alpha=0.8)
+    ax.axhline(args.threshold, color="k", lw=0.8, ls="--")
+    ax.axvline(args.cap, color="k", lw=0.8, ls=":")
+    ax.set_xlabel("CPU-minutes of the search")
+    ax.set_ylabel(f"best {args.profile}-profile reward so far")
+    ax.set_title(f"{args.grammar} / {args.terrain}: walker at >= {args.threshold}")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    args.plot.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.plot, dpi=120)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grammar", default="standard")
@@ -319,6 +358,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
     parser.add_argument("--results", type=Path, default=RESULTS)
     parser.add_argument("--no-run", action="store_true", help="print what is saved; run nothing")
+    parser.add_argument("--plot", type=Path, default=None, help="save the runs' curves here")
     args = parser.parse_args(argv)
     if args.stop_after == 0:
         args.stop_after = None
@@ -348,6 +388,9 @@ def main(argv: list[str] | None = None) -> int:
                 )
     rows = [row_of(saved[k], args) for k in runs if k in saved]
     print_tables(rows, args)
+    if args.plot is not None:
+        plot([saved[k] for k in runs if k in saved], args)
+        print(f"plot: {args.plot}")
     print(f"load average at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     return 0
 
