@@ -110,10 +110,14 @@ def run(args: argparse.Namespace, seed: int, variant: str) -> dict[str, Any]:
     return figures
 
 
-def kept(args: argparse.Namespace, seed: int, above: float) -> tuple[int, int]:
+def kept(args: argparse.Namespace, seed: int, above: float) -> str:
     """Of the designs the plain run scored at least ``above``, how many the screened run also
-    scored in full (random search: both runs evaluate the same designs with the same seeds)."""
+    scored in full (random search: both runs evaluate the same designs with the same seeds);
+    ``-`` where the stores are not kept (git keeps only the figures)."""
     from rgdsl.store import Store
+
+    if not all((args.results / f"s{seed}-{v}.sqlite").exists() for v in ("plain", "screened")):
+        return "-"
 
     def rows(variant: str) -> dict[tuple[str, int], Any]:
         with Store.open(args.results / f"s{seed}-{variant}.sqlite") as store:
@@ -121,7 +125,8 @@ def kept(args: argparse.Namespace, seed: int, above: float) -> tuple[int, int]:
 
     plain, screened = rows("plain"), rows("screened")
     good = [k for k, r in plain.items() if r.reward is not None and r.reward >= above]
-    return sum(k in screened and screened[k].fidelity == "full" for k in good), len(good)
+    same = sum(k in screened and screened[k].fidelity == "full" for k in good)
+    return f"{same} of {len(good)}"
 
 
 def main() -> None:
@@ -161,9 +166,7 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for seed, a, b in rows:
-        keep = (
-            "{} of {}".format(*kept(args, seed, args.moving)) if args.backend == "random" else "-"
-        )
+        keep = kept(args, seed, args.moving) if args.backend == "random" else "-"
         same = "yes" if a["best_design"] == b["best_design"] else "no"
         saved = 1.0 - b["cpu_s"] / a["cpu_s"]
         best_a = "-" if a["best"] is None else f"{a['best']:.4f}"
