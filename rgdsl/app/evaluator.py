@@ -74,7 +74,7 @@ class SimEvaluator:
     def _screened(self, state: Any, seed: int) -> Any:
         """Screen, then confirm at full fidelity if the screen reaches the bar (see
         :mod:`rgdsl.app.screening`)."""
-        from rgdsl.control.stopping import StopRule
+        from rgdsl.control.early_stop import StopRule
         from rgdsl.search import Outcome
 
         s = self.screening

@@ -7,6 +7,7 @@ MuJoCo is imported only when a model is actually simulated.
 from __future__ import annotations
 
 from rgdsl.control.config import FIR_TAPS, MPPIConfig, apply_overrides
+from rgdsl.control.early_stop import StopRule
 from rgdsl.control.mppi import MPPI, MPPIController, run_episode
 from rgdsl.control.profiles import PROFILES, get_profile
 from rgdsl.control.protocol import (
@@ -17,7 +18,6 @@ from rgdsl.control.protocol import (
 )
 from rgdsl.control.reward import StateLayout, step_rewards
 from rgdsl.control.rollout import SampleRollouts, initial_state
-from rgdsl.control.stopping import StopRule
 
 __all__ = [
     "FIR_TAPS",

@@ -12,7 +12,7 @@ The algorithm is the original's (``docs/compatibility.md`` §4.2):
 - **result**: the mean of the T·interval per-step main-sim rewards; above ``result_bound``,
   or after any divergence, the episode is invalid (``ControlResult.valid`` False with a
   reason). Nothing here raises for a diverging sim.
-- **early stop** (optional, :mod:`rgdsl.control.stopping`): after each control step a stop rule
+- **early stop** (optional, :mod:`rgdsl.control.early_stop`): after each control step a stop rule
   may end the episode when its running mean reward is below a bar; the result is the mean over
   the steps run, marked ``stopped_at``. Without a rule nothing is computed or changed.
 
@@ -31,11 +31,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rgdsl.control.config import MPPIConfig
+from rgdsl.control.early_stop import StopRule
 from rgdsl.control.protocol import ControlResult, ProgressFn
 from rgdsl.control.reward import StateLayout, step_rewards
 from rgdsl.control.rollout import SampleRollouts, diverged_rows
 from rgdsl.control.sampler import sample_sequences
-from rgdsl.control.stopping import StopRule
 from rgdsl.diag import ConfigError
 
 if TYPE_CHECKING:
@@ -171,7 +171,7 @@ def run_episode(
         Reuse a pool (or inject a reference implementation); closed only if created here.
     stop : StopRule, optional
         End the episode early once its running mean reward falls below the rule's bar
-        (:mod:`rgdsl.control.stopping`); the result is valid, scored over the steps run, with
+        (:mod:`rgdsl.control.early_stop`); the result is valid, scored over the steps run, with
         ``stopped_at`` set. Without one (or if it never fires) the episode is unchanged.
 
     Returns

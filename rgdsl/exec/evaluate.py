@@ -21,9 +21,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from rgdsl.control.config import MPPIConfig, apply_overrides
+from rgdsl.control.early_stop import StopRule
 from rgdsl.control.profiles import get_profile
 from rgdsl.control.protocol import ControlResult, ProgressFn, get_controller
-from rgdsl.control.stopping import StopRule
 from rgdsl.diag import DeriveError, DesignFileError, MjcfCompileError, RgError
 from rgdsl.exec.mujoco_log import silence_mujoco_warnings
 from rgdsl.robot.load import complete_design, load_robot
@@ -334,7 +334,7 @@ def evaluate(
         recorded as ``EvalResult.actuator``.
     stop : StopRule, optional
         End the episode early when its running reward falls below the rule's bar (a
-        screening evaluation, :mod:`rgdsl.control.stopping`); the controller must accept a
+        screening evaluation, :mod:`rgdsl.control.early_stop`); the controller must accept a
         ``stop`` argument (MPPI does). Without one the evaluation is the full episode.
 
     Returns
