@@ -15,6 +15,14 @@ also go to ``--json`` for docs/fidelity.md.
 Run: ``.venv/bin/python benchmarks/bench_fidelity.py [--profile paper] [--seeds 0,1,2]
 [--actuator bullet,servo,constraint,clutch] [-j 2] [--json out.json]``; ``--passive-only``
 skips the MPPI runs.
+
+``--contact SPEC`` (repeatable) measures contact models other than the evaluator's: each SPEC
+is ``default`` or ``key=value`` settings joined by ``/``: ``cone=elliptic``, ``noslip=10``,
+``impratio=10``, ``timeconst=0.00833`` (solref time constant, s), ``dampratio=1``,
+``solimp=0.99:0.999`` (d0:dwidth, or all five values). Each SPEC gets its own rows, labelled
+``actuator|SPEC``. ``--cost`` adds raw ``mujoco.rollout`` speed (1 thread, 64 × 256 steps of
+random controls from the start pose, on each design's terrain) for every model, measured
+interleaved in one process so that the ratios share the load.
 """
 
 from __future__ import annotations
@@ -77,6 +85,104 @@ REFERENCES = (
 )
 
 
+#: rgdsl.mjcf.constants names a --contact key sets, and how its text becomes a value
+CONTACT_KEYS = {
+    "cone": ("CONE", str),
+    "noslip": ("NOSLIP_ITERATIONS", int),
+    "impratio": ("IMPRATIO", float),
+}
+
+
+def contact_settings(spec: str) -> dict[str, object]:
+    """The rgdsl.mjcf.constants values a --contact SPEC stands for (empty for ``default``)."""
+    from rgdsl.mjcf import constants
+
+    out: dict[str, object] = {}
+    if spec in ("", "default"):
+        return out
+    solref = list(constants.CONTACT_SOLREF)
+    solimp = list(constants.CONTACT_SOLIMP)
+    for item in spec.split("/"):
+        key, _, value = item.partition("=")
+        if key in CONTACT_KEYS:
+            name, kind = CONTACT_KEYS[key]
+            out[name] = kind(value)
+        elif key == "timeconst":
+            solref[0] = float(value)
+            out["CONTACT_SOLREF"] = tuple(solref)
+        elif key == "dampratio":
+            solref[1] = float(value)
+            out["CONTACT_SOLREF"] = tuple(solref)
+        elif key == "solimp":
+            values = [float(v) for v in value.split(":")]
+            solimp[: len(values)] = values
+            out["CONTACT_SOLIMP"] = tuple(solimp)
+        else:
+            raise SystemExit(f"--contact {spec!r}: unknown key {key!r}")
+    return out
+
+
+def use_contact(spec: str) -> dict[str, object]:
+    """Set the contact model of every model built from now on in this process; returns the
+    previous values (for restore_contact)."""
+    from rgdsl.mjcf import constants
+
+    settings = contact_settings(spec)
+    previous = {name: getattr(constants, name) for name in settings}
+    for name, value in settings.items():
+        setattr(constants, name, value)
+    return previous
+
+
+def restore_contact(previous: dict[str, object]) -> None:
+    from rgdsl.mjcf import constants
+
+    for name, value in previous.items():
+        setattr(constants, name, value)
+
+
+def split_label(label: str) -> tuple[str, str]:
+    actuator, _, contact = label.partition("|")
+    return actuator, contact or "default"
+
+
+def rollout_speed(model, nsample: int = 64, nstep: int = 256) -> float:
+    """Raw mujoco.rollout sim steps per second on 1 thread from the start pose."""
+    import mujoco
+    import mujoco.rollout
+
+    from rgdsl.control import initial_state
+
+    state = initial_state(model)
+    rng = np.random.default_rng(0)
+    control = np.repeat(rng.normal(0, 0.15, (nsample, nstep // 16, model.nu)), 16, axis=1)
+    datas = [mujoco.MjData(model)]
+    with mujoco.rollout.Rollout(nthread=0) as pool:
+        t = time.perf_counter()
+        pool.rollout(model, datas, state, control, nstep=nstep)
+        return nsample * nstep / (time.perf_counter() - t)
+
+
+def cost_table(labels: list[str], repeat: int) -> list[dict]:
+    """Best-of-``repeat`` rollout speed of every (design, model), rounds interleaved."""
+    from rgdsl.exec.evaluate import build_model
+
+    models = {}
+    for ref in REFERENCES[:3]:
+        for label in labels:
+            actuator, contact = split_label(label)
+            previous = use_contact(contact)
+            try:
+                models[ref.name, label] = build_model(robot_of(ref), ref.terrain, actuator=actuator)
+            finally:
+                restore_contact(previous)
+    best = dict.fromkeys(models, 0.0)
+    for _ in range(repeat):
+        for key, model in models.items():
+            best[key] = max(best[key], rollout_speed(model))
+    return [{"design": d, "model": m, "steps_per_second": v} for (d, m), v in best.items()]
+
+
 def robot_of(ref: Reference):
     from rgdsl.derive import replay, replay_indices
     from rgdsl.lang import load_grammar
@@ -87,13 +193,18 @@ def robot_of(ref: Reference):
     return build_robot(replay(grammar, replay_indices(grammar, indices)))
 
 
-def passive(ref: Reference, actuator: str, steps: int = 1000) -> tuple[np.ndarray, np.ndarray]:
+def passive(ref: Reference, label: str, steps: int = 1000) -> tuple[np.ndarray, np.ndarray]:
     """Root (x, h) at the start and after ``steps`` steps with zero targets on flat ground."""
     import mujoco
 
     from rgdsl.exec.evaluate import build_model
 
-    model = build_model(robot_of(ref), "flat", actuator=actuator)
+    actuator, contact = split_label(label)
+    previous = use_contact(contact)
+    try:
+        model = build_model(robot_of(ref), "flat", actuator=actuator)
+    finally:
+        restore_contact(previous)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     start = data.qpos[[0, 2]].copy()
@@ -103,15 +214,20 @@ def passive(ref: Reference, actuator: str, steps: int = 1000) -> tuple[np.ndarra
 
 def reward(job: tuple[int, str, str, int]) -> tuple[int, str, int, float | None, float]:
     """One paper-profile evaluation (run in a worker process, one MuJoCo thread)."""
-    index, actuator, profile, seed = job
+    index, label, profile, seed = job
     from rgdsl.exec import evaluate
 
     ref = REFERENCES[index]
-    result = evaluate(
-        robot_of(ref), terrain=ref.terrain, profile=profile, seed=seed, nthread=1,
-        actuator=actuator,
-    )  # fmt: skip
-    return index, actuator, seed, result.reward, result.wall_time
+    actuator, contact = split_label(label)
+    previous = use_contact(contact)
+    try:
+        result = evaluate(
+            robot_of(ref), terrain=ref.terrain, profile=profile, seed=seed, nthread=1,
+            actuator=actuator,
+        )  # fmt: skip
+    finally:
+        restore_contact(previous)
+    return index, label, seed, result.reward, result.wall_time
 
 
 def main() -> None:
@@ -126,18 +242,46 @@ def main() -> None:
     parser.add_argument("-j", "--jobs", type=int, default=2, help="evaluations in parallel")
     parser.add_argument("--json", default=None, help="write every number here")
     parser.add_argument("--passive-only", action="store_true")
+    parser.add_argument(
+        "--contact",
+        action="append",
+        default=None,
+        help="contact model to measure (repeatable; see the module docstring); default: the "
+        "evaluator's",
+    )
+    parser.add_argument("--cost", action="store_true", help="also measure rollout speed")
+    parser.add_argument("--cost-repeat", type=int, default=5)
+    parser.add_argument("--skip-passive", action="store_true")
     args = parser.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
-    actuators = [a.strip() for a in args.actuator.split(",") if a.strip()]
+    contacts = args.contact or ["default"]
+    for spec in contacts:
+        contact_settings(spec)  # reject a bad SPEC before any run
+    actuators = [
+        a.strip() if spec == "default" else f"{a.strip()}|{spec}"
+        for a in args.actuator.split(",")
+        if a.strip()
+        for spec in contacts
+    ]
     t0 = time.perf_counter()
     out: dict = {"profile": args.profile, "seeds": seeds, "passive": [], "rewards": []}
 
+    if args.cost:
+        print(f"cost: mujoco.rollout steps/s, 1 thread, best of {args.cost_repeat}, interleaved")
+        out["cost"] = cost_table(actuators, args.cost_repeat)
+        base = {
+            r["design"]: r["steps_per_second"] for r in out["cost"] if r["model"] == actuators[0]
+        }
+        for r in out["cost"]:
+            r["ratio_to_first"] = base[r["design"]] / r["steps_per_second"]
+            print(f"{r['design']:18} {r['model']:40} {r['steps_per_second']:9.0f} "
+                  f"{r['ratio_to_first']:5.2f}x per step")  # fmt: skip
     print("passive: root (x, h) in m, 1000 steps at zero targets on flat ground")
     print(
         f"{'design':18} {'actuator':10} {'start':>16} {'settled':>16} {'original':>16} "
         f"{'|d| mm':>7}"
     )
-    for ref in REFERENCES:
+    for ref in REFERENCES if not args.skip_passive else ():
         for act in actuators:
             start, end = passive(ref, act)
             dist = 1000 * np.abs(end - np.array(ref.settled))

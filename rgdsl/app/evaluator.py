@@ -107,8 +107,8 @@ class SimEvaluator:
     def identity(self) -> dict[str, Any]:
         """What must match for stored results to be reused (threads do not change results)."""
         from rgdsl.exec.evaluate import resolve_config
+        from rgdsl.mjcf import constants
         from rgdsl.mjcf.actuators import ActuatorConfig
-        from rgdsl.mjcf.constants import CONE, NOSLIP_ITERATIONS
         from rgdsl.terrain import load_terrain
 
         terrain = load_terrain(self.terrain)
@@ -122,7 +122,7 @@ class SimEvaluator:
             "terrain_hash": terrain_hash(self.terrain),
             "mppi": config,
             "actuator": ActuatorConfig.of(self.actuator).to_dict(),
-            "contact": {"cone": CONE, "noslip_iterations": NOSLIP_ITERATIONS},
+            "contact": constants.contact_identity(),
             # absent without screening, so every store made before it keeps its identity
             **({} if self.screening is None else {"screening": self.screening.to_dict()}),
         }

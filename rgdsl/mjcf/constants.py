@@ -5,13 +5,17 @@ from __future__ import annotations
 __all__ = [
     "CONDIM",
     "CONE",
+    "CONTACT_SOLIMP",
+    "CONTACT_SOLREF",
     "GRAVITY",
+    "IMPRATIO",
     "NOSLIP_ITERATIONS",
     "ROLLING_FRICTION",
     "SELF_PENETRATION_TOLERANCE",
     "TIMESTEP",
     "TORSIONAL_FRICTION",
     "contact_friction",
+    "contact_identity",
 ]
 
 #: One fixed step of 1/240 s, one substep (the original's default).
@@ -28,6 +32,19 @@ CONDIM: int = 3
 #: The pyramid is kept on cost; both values are part of a search's evaluator identity.
 CONE: str = "pyramidal"
 NOSLIP_ITERATIONS: int = 0
+#: Contact softness of every robot and terrain geom and explicit pair: MuJoCo's solref
+#: (time constant in s, damping ratio) and solimp (d0, dwidth, width, midpoint, power).
+#: Bullet's contacts are hard (approach velocity removed in one step, ERP 0.2, no mixing),
+#: which MuJoCo reproduces with solref (-0.2/dt^2, -1/dt) and solimp 0.99. That settles the
+#: Flat reference design where the original does (3.1 mm against 14.3 mm) but moved no paper
+#: reward beyond its seed range and made Ridged worse, so MuJoCo's soft defaults stay
+#: (docs/fidelity.md, "Contact stiffness and hardness"). Recorded in the evaluator identity.
+CONTACT_SOLREF: tuple[float, float] = (0.02, 1.0)
+CONTACT_SOLIMP: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
+#: Ratio of frictional to normal contact impedance (MuJoCo's default 1).
+IMPRATIO: float = 1.0
+#: MuJoCo's own values of the three settings above.
+_MUJOCO_SOFTNESS = {"impratio": 1.0, "solref": [0.02, 1.0], "solimp": [0.9, 0.95, 0.001, 0.5, 2.0]}
 TORSIONAL_FRICTION: float = 0.005
 ROLLING_FRICTION: float = 0.0001
 
@@ -45,3 +62,21 @@ def contact_friction(terrain_friction: float, link_friction: float) -> float:
     0.45
     """
     return terrain_friction * link_friction
+
+
+def contact_identity() -> dict[str, object]:
+    """The contact model as a search store records it, so that results simulated with
+    another one are never reused. A softness setting at MuJoCo's own value is left out:
+    every store made before those settings existed keeps its identity.
+
+    >>> contact_identity()
+    {'cone': 'pyramidal', 'noslip_iterations': 0}
+    """
+    softness = {
+        "impratio": float(IMPRATIO),
+        "solref": [float(x) for x in CONTACT_SOLREF],
+        "solimp": [float(x) for x in CONTACT_SOLIMP],
+    }
+    out: dict[str, object] = {"cone": CONE, "noslip_iterations": NOSLIP_ITERATIONS}
+    out.update({k: v for k, v in softness.items() if v != _MUJOCO_SOFTNESS[k]})
+    return out

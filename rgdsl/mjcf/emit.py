@@ -12,10 +12,10 @@ The mapping from the original's Bullet robot (docs/compatibility.md §2.3, §3, 
   then y-up → z-up), front (max x of the loose AABB) at x = 0, lowest point at z = 0.
 - **Mass.** length × density per link, Bullet's box-approximated capsule inertia, summed per
   body about its centre of mass (``explicitinertial``).
-- **Contacts.** condim 3, MuJoCo's pyramidal cone (the elliptic cone with noslip sweeps is
-  closer to Bullet's hard friction but costs 1.5-10x per step for no measured gain with the
-  default motor law; :mod:`rgdsl.mjcf.constants`), no restitution. Robot–terrain friction is the
-  original's *product*
+- **Contacts.** condim 3, MuJoCo's pyramidal cone and soft contacts (the elliptic cone with
+  noslip sweeps, and Bullet's hard contact law, are closer to Bullet but were measured to
+  cost more per step or to move no reward; :mod:`rgdsl.mjcf.constants`), no restitution.
+  Robot–terrain friction is the original's *product*
   ``terrain.friction × link.friction``: terrain geoms get that value and contact priority 1,
   so MuJoCo uses it instead of its default max. Self-collision follows MuJoCo's parent filter,
   which with merged rigid groups reproduces the original's filter (§3, one documented
@@ -30,13 +30,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Literal
 
 from rgdsl.diag import MjcfCompileError
-from rgdsl.mjcf import names
+from rgdsl.mjcf import constants, names
 from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, constraint_motor, servo_gains
 from rgdsl.mjcf.constants import (
     CONDIM,
-    CONE,
     GRAVITY,
-    NOSLIP_ITERATIONS,
     ROLLING_FRICTION,
     TIMESTEP,
     TORSIONAL_FRICTION,
@@ -191,8 +189,10 @@ def _new_spec() -> mujoco.MjSpec:
     spec.option.timestep = TIMESTEP
     spec.option.gravity = GRAVITY
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{CONE.upper()}")
-    spec.option.noslip_iterations = NOSLIP_ITERATIONS
+    # The contact model is read from the module at build time, one place for all of it.
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{constants.CONE.upper()}")
+    spec.option.noslip_iterations = constants.NOSLIP_ITERATIONS
+    spec.option.impratio = constants.IMPRATIO
     spec.visual.headlight.ambient = (0.35, 0.35, 0.35)
     spec.visual.headlight.diffuse = (0.5, 0.5, 0.5)
     spec.worldbody.add_light(
@@ -267,6 +267,8 @@ def _add_geom(body: mujoco.MjsBody, link: Link, pos: Vec3, quat: Quat) -> None:
     )
     geom.friction = (link.friction, TORSIONAL_FRICTION, ROLLING_FRICTION)
     geom.condim = CONDIM
+    geom.solref = constants.CONTACT_SOLREF
+    geom.solimp = constants.CONTACT_SOLIMP
     geom.contype = ROBOT_CONTYPE
     geom.conaffinity = ROBOT_CONAFFINITY
 
@@ -382,9 +384,11 @@ def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:
     for link in robot.links:
         for box in terrain.boxes:
             mu = contact_friction(terrain.friction, link.friction)
-            spec.add_pair(
+            pair = spec.add_pair(
                 geomname1=names.geom_name(link.index),
                 geomname2=names.terrain_geom_name(box.name),
                 condim=CONDIM,
                 friction=(mu, mu, TORSIONAL_FRICTION, ROLLING_FRICTION, ROLLING_FRICTION),
             )
+            pair.solref = constants.CONTACT_SOLREF
+            pair.solimp = constants.CONTACT_SOLIMP

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from rgdsl.mjcf import constants
 from rgdsl.mjcf.constants import CONDIM, ROLLING_FRICTION, TORSIONAL_FRICTION, contact_friction
 from rgdsl.mjcf.names import terrain_geom_name
 from rgdsl.terrain.model import Terrain
@@ -56,6 +57,8 @@ def add_terrain(
         )
         geom.friction = (mu, TORSIONAL_FRICTION, ROLLING_FRICTION)
         geom.condim = CONDIM
+        geom.solref = constants.CONTACT_SOLREF
+        geom.solimp = constants.CONTACT_SOLIMP
         geom.priority = 1
         geom.contype = TERRAIN_CONTYPE if collide else 0
         geom.conaffinity = TERRAIN_CONAFFINITY if collide else 0
