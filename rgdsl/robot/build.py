@@ -31,7 +31,16 @@ from rgdsl.diag import DeriveError
 from rgdsl.robot.mass import BODY_RADIUS
 from rgdsl.robot.model import Link, Robot
 
-__all__ = ["MAX_LINKS", "build_robot", "find_root"]
+__all__ = [
+    "MAX_LINKS",
+    "Unfolded",
+    "body_density",
+    "build_robot",
+    "find_root",
+    "joint_fields",
+    "link_fields",
+    "unfold",
+]
 
 #: Unfolding more links than this means an absurd fan-out of parallel paths.
 MAX_LINKS = 100_000
@@ -40,8 +49,12 @@ _DEFAULT_LINK = LinkAttrs()
 _DEFAULT_JOINT = JointAttrs()
 
 
-def find_root(G: nx.MultiDiGraph) -> int:
-    """The kinematic root, chosen exactly as the original does (see the module doc)."""
+def find_root(
+    G: nx.MultiDiGraph, edges: list[tuple[int, int, int, EdgeLabel]] | None = None
+) -> int:
+    """The kinematic root, chosen exactly as the original does (see the module doc).
+
+    ``edges`` is ``ordered_edges(G)`` where the caller has it already."""
     if len(G) == 0:
         raise DeriveError("the design graph has no nodes, so it has no robot")
     for v in range(len(G)):
@@ -49,7 +62,8 @@ def find_root(G: nx.MultiDiGraph) -> int:
         if link is not None and link.base:
             return v
     first_in: dict[int, int] = {}
-    edges = ordered_edges(G)
+    if edges is None:
+        edges = ordered_edges(G)
     for u, v, _, _ in edges:
         first_in.setdefault(v, u)
     root = 0
@@ -80,7 +94,9 @@ def _has_cycle_from(G: nx.MultiDiGraph, root: int) -> bool:
     return False
 
 
-def _joint(label: EdgeLabel | None, mirror: bool) -> dict:
+def joint_fields(label: EdgeLabel | None, mirror: bool) -> dict:
+    """A :class:`Link`'s joint fields for the edge ``label`` (``None``: the root's free
+    joint), mirrored if asked."""
     if label is None:
         return {
             "joint_type": "free",
@@ -113,7 +129,8 @@ def _joint(label: EdgeLabel | None, mirror: bool) -> dict:
     }
 
 
-def _link_fields(label: NodeLabel) -> dict:
+def link_fields(label: NodeLabel) -> dict:
+    """A :class:`Link`'s own fields for the node ``label``, density before normalisation."""
     if label.link is None:
         a = _DEFAULT_LINK
         return {
@@ -139,6 +156,48 @@ def _link_fields(label: NodeLabel) -> dict:
     }
 
 
+#: one link of the unfolding: (node, parent link index, edge key, edge label, mirrored);
+#: the root's parent is -1 and its edge ``None``
+Unfolded = tuple[int, int, int | None, EdgeLabel | None, bool]
+
+
+def unfold(G: nx.MultiDiGraph) -> list[Unfolded]:
+    """The links of ``G``'s robot in BFS order, as plain tuples (the module doc's root,
+    traversal and mirroring): what :func:`build_robot` and the GNN features both start from.
+
+    Raises
+    ------
+    DeriveError
+        As :func:`build_robot`.
+    """
+    edges = ordered_edges(G)
+    root = find_root(G, edges)
+    if _has_cycle_from(G, root):
+        raise DeriveError(
+            f"the design graph has a directed cycle reachable from its root (node {root}); a "
+            f"robot is a tree, so this graph has no robot"
+        )
+    out_edges: dict[int, list[tuple[int, int, EdgeLabel]]] = {}
+    for u, v, k, label in edges:
+        out_edges.setdefault(u, []).append((v, k, label))
+    entries: list[Unfolded] = []
+    queue: deque[Unfolded] = deque()
+    queue.append((root, -1, None, None, False))
+    while queue:
+        entry = queue.popleft()
+        index = len(entries)
+        if index >= MAX_LINKS:
+            raise DeriveError(
+                f"the design graph unfolds into more than {MAX_LINKS} links (too many parallel "
+                f"paths); no simulator could handle such a robot"
+            )
+        entries.append(entry)
+        mirror = entry[4]
+        for child, k, label in out_edges.get(entry[0], ()):
+            queue.append((child, index, k, label, mirror != label.mirror))
+    return entries
+
+
 def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
     """The robot (kinematic tree in BFS order) that design graph ``G`` unfolds into.
 
@@ -156,38 +215,15 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
         The graph is empty, has a cycle reachable from its root, or unfolds into more than
         :data:`MAX_LINKS` links.
     """
-    root = find_root(G)
-    if _has_cycle_from(G, root):
-        raise DeriveError(
-            f"the design graph has a directed cycle reachable from its root (node {root}); a "
-            f"robot is a tree, so this graph has no robot"
-        )
-    out_edges: dict[int, list[tuple[int, int, EdgeLabel]]] = {}
-    for u, v, k, label in ordered_edges(G):
-        out_edges.setdefault(u, []).append((v, k, label))
     # First the BFS (cheap tuples), then the links, built once with their final density.
-    entries: list[tuple[int, int, int | None, EdgeLabel | None, bool]] = []
-    queue: deque[tuple[int, int, int | None, EdgeLabel | None, bool]] = deque()
-    queue.append((root, -1, None, None, False))
-    while queue:
-        entry = queue.popleft()
-        index = len(entries)
-        if index >= MAX_LINKS:
-            raise DeriveError(
-                f"the design graph unfolds into more than {MAX_LINKS} links (too many parallel "
-                f"paths); no simulator could handle such a robot"
-            )
-        entries.append(entry)
-        mirror = entry[4]
-        for child, k, label in out_edges.get(entry[0], ()):
-            queue.append((child, index, k, label, mirror != label.mirror))
-    fields = [_link_fields(G._node[e[0]]["label"]) for e in entries]
+    entries = unfold(G)
+    fields = [link_fields(G._node[e[0]]["label"]) for e in entries]
     if normalize_mass:
-        body_density = _body_density(fields)
-        if body_density is not None:
+        density = body_density(fields)
+        if density is not None:
             for f in fields:
                 if _is_body_radius(f["radius"]):
-                    f["density"] = body_density
+                    f["density"] = density
     links = tuple(
         Link(
             index=index,
@@ -196,7 +232,7 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
             edge=key,
             mirrored=mirror,
             **f,
-            **_joint(edge, mirror),
+            **joint_fields(edge, mirror),
         )
         for index, ((node, parent, key, edge, mirror), f) in enumerate(
             zip(entries, fields, strict=True)
@@ -209,7 +245,7 @@ def _is_body_radius(radius: float) -> bool:
     return abs(radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
 
 
-def _body_density(fields: list[dict]) -> float | None:
+def body_density(fields: list[dict]) -> float | None:
     """The normalised body density (:mod:`rgdsl.robot.mass`), or None without body links."""
     body = [f for f in fields if _is_body_radius(f["radius"])]
     total = sum(f["length"] for f in body)

@@ -121,9 +121,10 @@ class GrammarSpace:
         self.rule_names = tuple(grammar.rule_names)
         self._labels = tuple(grammar.pattern_labels)
         self._bound = derive.CompletionBound(grammar)
-        from rgdsl.search.ghs.features import FEATURE_BASE_WIDTH
+        from rgdsl.search.ghs.features import FEATURE_BASE_WIDTH, DesignFeatures
 
         self.feature_width = FEATURE_BASE_WIDTH + len(self._labels)
+        self._features = DesignFeatures(self._labels)
         # the first applicable match of each rule at the latest states, as ``actions`` found
         # them: a search steps every action of a state it has just listed, and matching again
         # was a third of a step
@@ -176,10 +177,9 @@ class GrammarSpace:
         return self._bound(state.graph)
 
     def features(self, state: DesignState) -> tuple[np.ndarray, np.ndarray]:
-        from rgdsl.robot.build import build_robot
-        from rgdsl.search.ghs.features import robot_features
-
-        return robot_features(build_robot(state.graph), self._labels)
+        """``robot_features(build_robot(graph))``, without building the robot
+        (:class:`~rgdsl.search.ghs.features.DesignFeatures`)."""
+        return self._features(state.graph)
 
     def identity(self) -> dict[str, Any]:
         return {

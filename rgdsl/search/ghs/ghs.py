@@ -54,16 +54,19 @@ N-fold and one driver keeps many workers busy (docs/search.md, "Parallelism and 
 ``-j 1`` is the algorithm above, unchanged.
 
 Numerics are float64 by default, like the original
-(``torch.set_default_dtype(float64)``); ``dtype="float32"`` cuts the learning phase by about
-20 % (``benchmarks/bench_ghs_overhead.py``; the design phase is unchanged) and its proposals
-leave float64's after some ten iterations, so it is not the default. torch uses
+(``torch.set_default_dtype(float64)``); ``dtype="float32"`` (with Adam's fused kernel) cuts
+the learning phase by about 45 % (``benchmarks/bench_ghs_overhead.py``, docs/search.md) and
+its proposals leave float64's within a few iterations, so it is not the default. torch uses
 ``num_threads`` threads (the original: 1), which also keeps runs reproducible.
 """
 
 from __future__ import annotations
 
+import gc
 import math
 from collections import OrderedDict, deque
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -326,6 +329,12 @@ class GHSSearch(SearchBackend):
         return nexts
 
     def propose(self) -> Proposal | None:
+        """The next proposal: a design phase (module docstring), with Python's cyclic
+        garbage collector paused (:func:`_collector_paused`)."""
+        with _collector_paused():
+            return self._propose()
+
+    def _propose(self) -> Proposal | None:
         # with -j N, N proposals are in flight: they are iterations done, done+1, ...
         if self.workers > 1:
             if not self._queue:
@@ -592,6 +601,26 @@ class GHSSearch(SearchBackend):
                 info[k] = ck.as_float(value, f"{where}.{k}", nonfinite=True)
         info["_trajectory"] = [(s.key, s.rules) for s in walk]
         return walk[-1], info
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector for a design phase, then restore it.
+
+    A design phase allocates some 10^6 short-lived containers (graphs, states, rows), and
+    every few thousand allocations the collector walks the long-lived ones too: the next
+    state and GNN-input caches hold about 10^6 objects, so collecting took a quarter to a
+    third of the phase's CPU time (``benchmarks/bench_ghs_overhead.py``). The phase's own
+    cyclic garbage (a few thousand matcher closures) waits until the collector runs again;
+    everything else is freed by reference counting as usual. The collector's previous state
+    is restored, also on error, so a caller that disabled it keeps it disabled."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _same_graph(a: Any, b: Any) -> bool:
