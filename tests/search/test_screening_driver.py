@@ -121,7 +121,7 @@ SCRIPT = textwrap.dedent(
 
 
 @pytest.mark.skipif(not hasattr(signal, "SIGKILL"), reason="needs SIGKILL")
-@pytest.mark.parametrize("name", ["random", "mcts"])
+@pytest.mark.parametrize("name", ["random", pytest.param("mcts", marks=pytest.mark.slow)])
 def test_a_screening_search_killed_mid_run_resumes_to_the_uninterrupted_one(
     tmp_path: Path, name: str
 ) -> None:
