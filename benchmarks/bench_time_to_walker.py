@@ -236,7 +236,8 @@ def row_of(run: dict[str, Any], args: argparse.Namespace) -> dict[str, Any]:
     hit = time_to_target(ticks, args.threshold)
     cap_s = args.cap * 60
     minutes = hit.cpu_s / 60 if hit is not None and hit.cpu_s <= cap_s else None
-    seen = [t for t in ticks if hit is None or t.index <= hit.index]
+    # what the run had seen by its walker, or by the cap
+    seen = [t for t in ticks if (t.index <= hit.index if minutes is not None else t.cpu_s <= cap_s)]
     scores = [t.score for t in seen if t.score is not None]
     spent = min(run.get("cpu_s", 0.0), cap_s)
     complete = (
