@@ -21,10 +21,10 @@ Variants: ``float32`` and ``float64`` (GHS's ``dtype``), and ``before``: float64
 search as it was before issue 14 (the network's full ``forward``, with its two unused
 DiffPool losses; no GNN inputs kept with a proposal; a design space that matches every rule
 again for each step and builds the robot for every GNN input; next states cached only for a
-state reached by the same rules), patched back in here so that before and after run in one
-process on one machine load. ``before`` and ``float64`` must propose the same designs (the
-changes are exact). The variants alternate per seed, so the
-load hits all alike; the load average is printed with the table. Run:
+state reached by the same rules; the garbage collector running), patched back in here so
+that before and after run in one process on one machine load. ``before`` and ``float64``
+must propose the same designs (the changes are exact). The variants alternate per seed, so
+the load hits all alike; the load average is printed with the table. Run:
 
     nice -n 10 .venv/bin/python benchmarks/bench_ghs_overhead.py --iterations 40 --seeds 0 1
 """
@@ -102,6 +102,7 @@ def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
         model.value = lambda x, adj, mask=None: type(model).forward(model, x, adj, mask)[0]
         search._keep_features = lambda walk: None
         search._children = lambda state: children_before(search, state)
+        search.propose = lambda: GHSSearch._propose(search)  # the collector left running
         # learning drew its inputs from the design phase's cache, re-deriving evicted states
         search._pool_input = lambda key, rules: search._feature(key, None, rules)
         search._keep_pool_input = lambda key, inputs: inputs
