@@ -448,8 +448,9 @@ def _check_values(checker: _Checker, top: dict[str, Any], sections: dict[str, An
             )
         for key, value in params.items():
             if (
-                (key.endswith("std") or key.startswith("half") or key == "spacing")
-                and isinstance(value, float)
+                ("std" in key.split("_") or key.startswith("half") or key == "spacing")
+                and isinstance(value, int | float)
+                and not isinstance(value, bool)
                 and value < 0
             ):
                 checker.error(

@@ -7,7 +7,7 @@ import sqlite3
 from pathlib import Path
 
 import pytest
-from test_terrain_results import FLAT, V1_SCHEMA, _meta
+from test_terrain_results import FLAT, V1_SCHEMA, _meta, fail_the_migrations_last_statement
 
 from rgdsl.diag import StoreError
 from rgdsl.store import EvaluationRecord, Store, evaluator_key
@@ -127,12 +127,7 @@ def test_a_schema_2_store_opened_for_writing_is_migrated_to_schema_3(tmp_path: P
 
 def test_a_failed_migration_leaves_a_schema_2_store_as_it_was(tmp_path: Path) -> None:
     path = _v2_store(tmp_path / "old.sqlite")
-    conn = sqlite3.connect(path)  # the migration's last statement will fail
-    conn.execute(
-        "CREATE TRIGGER no_update BEFORE UPDATE ON meta BEGIN SELECT RAISE(ABORT, 'no'); END"
-    )
-    conn.commit()
-    conn.close()
+    fail_the_migrations_last_statement(path)
     with pytest.raises(StoreError):
         Store.open(path, write=True)
     conn = sqlite3.connect(path)

@@ -198,14 +198,19 @@ def test_a_schema_1_store_opened_for_writing_is_migrated_in_place(tmp_path: Path
         assert _terrain_rows(store) == [*EXPECTED_V1_ROWS, ("h2", "flat", 5.0, "", 3, 0.0)]
 
 
-def test_a_migration_that_fails_leaves_the_store_at_schema_1(tmp_path: Path) -> None:
-    path = _v1_store(tmp_path / "old.sqlite")
-    conn = sqlite3.connect(path)  # the migration's last statement will fail
+def fail_the_migrations_last_statement(path: Path) -> None:
+    """Make the schema version update, a migration's last statement, abort."""
+    conn = sqlite3.connect(path)
     conn.execute(
         "CREATE TRIGGER no_update BEFORE UPDATE ON meta BEGIN SELECT RAISE(ABORT, 'no'); END"
     )
     conn.commit()
     conn.close()
+
+
+def test_a_migration_that_fails_leaves_the_store_at_schema_1(tmp_path: Path) -> None:
+    path = _v1_store(tmp_path / "old.sqlite")
+    fail_the_migrations_last_statement(path)
     with pytest.raises(StoreError):
         Store.open(path, write=True)
     conn = sqlite3.connect(path)

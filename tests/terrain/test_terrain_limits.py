@@ -20,6 +20,11 @@ OVERLAPPING_GAPS = (
     "center_std = 0.0\nwidth_min = 0.5\nwidth_max = 0.5\ntop_std_step = 0.0\n"
     "half_height = 0.5\nhalf_width = 1.0\n"
 )
+STEPS = (
+    "[steps]\nx_min = -20.0\nx_max = 20.0\ncount = 4\nfirst_edge = 0.0\nspacing = 0.5\n"
+    "edge_std = 0.1\nrise_std_step = -1\nrise_std_max = 0.1\nhalf_height = 1.0\n"
+    "half_width = 10.0\n"
+)
 
 #: name -> (file text, line of the error, words the message must contain)
 CASES: dict[str, tuple[str, int, str]] = {
@@ -77,6 +82,12 @@ CASES: dict[str, tuple[str, int, str]] = {
         BASE + FLOOR + RIDGES.format(count=2).replace("spacing = 1.0", "spacing = -1.0"),
         10,
         "ridges.spacing must be non-negative",
+    ),
+    "negative rise std (an integer)": (BASE + FLOOR + STEPS, 14, "steps.rise_std_step must be"),
+    "negative platform height std": (
+        BASE + FLOOR + OVERLAPPING_GAPS.replace("top_std_step = 0.0", "top_std_step = -0.1"),
+        16,
+        "gaps.top_std_step must be non-negative",
     ),
 }
 
