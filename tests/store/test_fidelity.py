@@ -7,7 +7,7 @@ import sqlite3
 from pathlib import Path
 
 import pytest
-from test_terrain_results import FLAT, V1_SCHEMA, _meta, fail_the_migrations_last_statement
+from test_terrain_results import FLAT, V1_SCHEMA, _meta, fail_the_migrations_last_statement, run_sql
 
 from rgdsl.diag import StoreError
 from rgdsl.store import EvaluationRecord, Store, evaluator_key
@@ -140,10 +140,7 @@ def test_a_fidelity_the_store_never_writes_is_a_damaged_row(tmp_path: Path) -> N
     path = tmp_path / "r.sqlite"
     with Store.create(path, _meta()) as store:
         store.add_evaluation(_full(0, "h0", 5.2))
-    conn = sqlite3.connect(path)
-    conn.execute("UPDATE evaluations SET fidelity = 'guess'")
-    conn.commit()
-    conn.close()
+    run_sql(path, "UPDATE evaluations SET fidelity = 'guess'")
     with (
         Store.open(path) as store,
         pytest.raises(StoreError, match=r"row eval_index = 0.*fidelity"),

@@ -127,10 +127,7 @@ def test_a_damaged_terrain_row_is_a_clear_error(tmp_path: Path) -> None:
     path = tmp_path / "r.sqlite"
     with Store.create(path, _meta()) as store:
         store.add_evaluation(_rec(0, "h0", 4.5))
-    conn = sqlite3.connect(path)
-    conn.execute("UPDATE terrain_results SET reward = 'high'")
-    conn.commit()
-    conn.close()
+    run_sql(path, "UPDATE terrain_results SET reward = 'high'")
     with (
         Store.open(path) as store,
         pytest.raises(StoreError, match="row rowid = 1 of table 'terrain_results' is damaged"),
@@ -198,14 +195,19 @@ def test_a_schema_1_store_opened_for_writing_is_migrated_in_place(tmp_path: Path
         assert _terrain_rows(store) == [*EXPECTED_V1_ROWS, ("h2", "flat", 5.0, "", 3, 0.0)]
 
 
-def fail_the_migrations_last_statement(path: Path) -> None:
-    """Make the schema version update, a migration's last statement, abort."""
+def run_sql(path: Path, statement: str) -> None:
+    """Change a store file behind the Store's back, as damage or a crafted state would."""
     conn = sqlite3.connect(path)
-    conn.execute(
-        "CREATE TRIGGER no_update BEFORE UPDATE ON meta BEGIN SELECT RAISE(ABORT, 'no'); END"
-    )
+    conn.execute(statement)
     conn.commit()
     conn.close()
+
+
+def fail_the_migrations_last_statement(path: Path) -> None:
+    """Make the schema version update, a migration's last statement, abort."""
+    run_sql(
+        path, "CREATE TRIGGER no_update BEFORE UPDATE ON meta BEGIN SELECT RAISE(ABORT, 'no'); END"
+    )
 
 
 def test_a_migration_that_fails_leaves_the_store_at_schema_1(tmp_path: Path) -> None:
@@ -223,10 +225,7 @@ def test_a_migration_that_fails_leaves_the_store_at_schema_1(tmp_path: Path) -> 
 def test_a_store_of_a_newer_schema_is_refused_with_the_versions(tmp_path: Path) -> None:
     path = tmp_path / "r.sqlite"
     Store.create(path, _meta()).close()
-    conn = sqlite3.connect(path)
-    conn.execute("UPDATE meta SET value = '4' WHERE key = 'schema_version'")
-    conn.commit()
-    conn.close()
+    run_sql(path, "UPDATE meta SET value = '4' WHERE key = 'schema_version'")
     with pytest.raises(StoreError, match="results store schema 4, this rgdsl reads 1, 2, 3"):
         Store.open(path)
 
