@@ -4,9 +4,16 @@ docs/compatibility.md §6.1).
 The original writes one row per evaluation with the columns ``iteration, rule_seq, opt_seed,
 result``; ``rule_seq`` is a Python list of rule indices (``"[0, 7, 1, 13]"``), applied each at
 its first applicable match. :func:`export_csv` writes those four columns first, then ours
-(``design_hash, valid, reason, wall_time, worker``); an invalid result is written ``None``.
+(``design_hash, valid, reason, wall_time, worker``), then what produced the result
+(``fidelity, screen_reward, stopped_at``: a screening search's screened-out design has
+``fidelity`` ``screen``, no ``result`` and its screening score, so a spreadsheet does not
+mistake it for an invalid design), then, for a store with results on several terrains, one
+``reward[TERRAIN]`` column per terrain (empty where that terrain has no result for the
+evaluation's design and seed). An invalid result is written ``None``.
 :func:`import_csv` replays each sequence through :func:`rgdsl.derive.replay_indices` to
-recover the design hash and rule names, and reports every row that does not replay.
+recover the design hash and rule names, and reports every row that does not replay; it reads
+the fidelity columns back where a log has them (the original's logs have none: every row
+is a full evaluation).
 """
 
 from __future__ import annotations
@@ -25,15 +32,28 @@ from rgdsl.store.sqlite import Store
 __all__ = ["CSV_COLUMNS", "ImportReport", "export_csv", "import_csv", "read_original_csv"]
 
 ORIGINAL_COLUMNS = ("iteration", "rule_seq", "opt_seed", "result")
-CSV_COLUMNS = (*ORIGINAL_COLUMNS, "design_hash", "valid", "reason", "wall_time", "worker")
+CSV_COLUMNS = (
+    *ORIGINAL_COLUMNS,
+    "design_hash",
+    "valid",
+    "reason",
+    "wall_time",
+    "worker",
+    "fidelity",
+    "screen_reward",
+    "stopped_at",
+)
+FIDELITIES = ("full", "screen")
 
 
 def export_csv(store: Store, out: TextIO) -> int:
     """Write every evaluation of ``store`` to ``out``; returns the number of rows."""
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(CSV_COLUMNS)
+    terrains = _terrain_rewards(store)
+    writer.writerow([*CSV_COLUMNS, *(f"reward[{label}]" for label in terrains)])
     n = 0
     for r in store.iter_evaluations():
+        key = (r.design_hash, r.eval_seed)
         writer.writerow(
             [
                 r.iteration,
@@ -45,10 +65,34 @@ def export_csv(store: Store, out: TextIO) -> int:
                 r.reason,
                 f"{r.wall_time:.6g}",
                 r.worker,
+                r.fidelity,
+                "" if r.screen_reward is None else repr(r.screen_reward),
+                "" if r.stopped_at is None else r.stopped_at,
+                *(_cell(rewards, key) for rewards in terrains.values()),
             ]
         )
         n += 1
     return n
+
+
+def _terrain_rewards(store: Store) -> dict[str, dict[tuple[str, int], float | None]]:
+    """``{terrain label: {(design hash, seed): reward}}`` when the store holds results on more
+    than one terrain (a multi-terrain search, or one ``rgc eval-store`` added terrains to);
+    empty otherwise, where ``result`` already is the one terrain's reward."""
+    labels = {key: label for label, key, _ in store.evaluators()}
+    if len(labels) < 2:
+        return {}
+    out: dict[str, dict[tuple[str, int], float | None]] = {label: {} for label in labels.values()}
+    for t in store.iter_terrain_results():
+        out[labels[t.evaluator]].setdefault((t.design_hash, t.eval_seed), t.reward)
+    return out
+
+
+def _cell(rewards: dict[tuple[str, int], float | None], key: tuple[str, int]) -> str:
+    if key not in rewards:
+        return ""
+    reward = rewards[key]
+    return "None" if reward is None else repr(reward)
 
 
 @dataclass(frozen=True)
@@ -137,6 +181,11 @@ def import_csv(paths: Iterable[str | Path], grammar: Any, store: Store) -> Impor
                 problems.append(f"{row.path}:{row.line}: rule_seq {list(row.rules)}: {err}")
                 continue
             valid = row.result is not None and row.extra.get("valid", "1") != "0"
+            try:
+                fidelity = _fidelity_of(row)
+            except ValueError as err:
+                problems.append(f"{row.path}:{row.line}: {err}")
+                continue
             store.add_evaluation(
                 EvaluationRecord(
                     eval_index=index,
@@ -149,8 +198,31 @@ def import_csv(paths: Iterable[str | Path], grammar: Any, store: Store) -> Impor
                     eval_seed=row.opt_seed,
                     wall_time=float(row.extra.get("wall_time") or 0.0),
                     worker=row.extra.get("worker", "") or "imported",
+                    **fidelity,
                 )
             )
             index += 1
             imported += 1
     return ImportReport(imported, tuple(problems))
+
+
+def _fidelity_of(row: OriginalRow) -> dict[str, Any]:
+    """The fidelity fields of an exported row (all defaults for an original log's row)."""
+    fidelity = row.extra.get("fidelity", "") or "full"
+    if fidelity not in FIDELITIES:
+        raise ValueError(f"fidelity {fidelity!r} is not one of {', '.join(FIDELITIES)}")
+    screen = row.extra.get("screen_reward", "") or ""
+    stopped = row.extra.get("stopped_at", "") or ""
+    try:
+        screen_reward = _parse_result(screen) if screen else None
+    except ValueError:
+        raise ValueError(f"screen_reward {screen!r} is not a number") from None
+    if not stopped.isdigit() and stopped:
+        raise ValueError(f"stopped_at {stopped!r} is not a control step (a whole number)")
+    if fidelity == "screen" and row.result is not None:
+        raise ValueError("a screened-out row (fidelity 'screen') has a result; it has none")
+    return {
+        "fidelity": fidelity,
+        "screen_reward": screen_reward,
+        "stopped_at": int(stopped) if stopped else None,
+    }

@@ -184,7 +184,8 @@ def test_csv_export_has_the_original_columns_first(finished_store: Path) -> None
     result = _run("results", str(finished_store), "--csv")
     rows = list(csv.reader(io.StringIO(result.output)))
     assert rows[0][:4] == ["iteration", "rule_seq", "opt_seed", "result"]
-    assert rows[0][4:] == ["design_hash", "valid", "reason", "wall_time", "worker"]
+    assert rows[0][4:9] == ["design_hash", "valid", "reason", "wall_time", "worker"]
+    assert rows[0][9:] == ["fidelity", "screen_reward", "stopped_at"]
     assert rows[1][1].startswith("[0, ")
 
 
