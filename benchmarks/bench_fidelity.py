@@ -23,6 +23,13 @@ is ``default`` or ``key=value`` settings joined by ``/``: ``cone=elliptic``, ``n
 ``actuator|SPEC``. ``--cost`` adds raw ``mujoco.rollout`` speed (1 thread, 64 × 256 steps of
 random controls from the start pose, on each design's terrain) for every model, measured
 interleaved in one process so that the ratios share the load.
+
+``--pose-inertia`` measures how far the ``bullet`` motor's one approximation of the original's
+gains reaches: the original's motor row scales with each DOF's effective inertia
+1/(M⁻¹)ᵢᵢ at the *current* pose, every step; rgdsl uses the start pose's. For each design,
+an episode on its terrain (``--profile``, each of ``--seeds``) is replayed and that inertia is
+taken at every control step, as a ratio to the start pose's; it prints the median and the
+5–95 % range over all hinge-steps, and the range of the per-hinge medians.
 """
 
 from __future__ import annotations
@@ -230,6 +237,43 @@ def reward(job: tuple[int, str, str, int]) -> tuple[int, str, int, float | None,
     return index, label, seed, result.reward, result.wall_time
 
 
+def pose_inertia(ref: Reference, profile: str, seed: int) -> dict:
+    """Effective inertia 1/(M⁻¹)ᵢᵢ of every hinge along one MPPI episode of ``ref`` on its
+    terrain, as a ratio to the start pose's (the gains the ``bullet`` motors use)."""
+    import mujoco
+
+    from rgdsl.control import initial_state
+    from rgdsl.exec import evaluate
+    from rgdsl.exec.evaluate import build_model
+
+    robot = robot_of(ref)
+    result = evaluate(robot, terrain=ref.terrain, profile=profile, seed=seed, nthread=1)
+    model = build_model(robot, ref.terrain)
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, initial_state(model), mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    hinges = [
+        int(model.jnt_dofadr[j])
+        for j in range(model.njnt)
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+    ]
+    start = 1.0 / model.dof_invweight0[hinges]
+    eye, minv = np.eye(model.nv), np.empty((model.nv, model.nv))
+    ratios = []
+    for control in np.asarray(result.controls):
+        data.ctrl[:] = control
+        mujoco.mj_step(model, data, nstep=result.control_interval)
+        mujoco.mj_solveM(model, data, minv, eye)
+        ratios.append(1.0 / np.diag(minv)[hinges] / start)
+    r = np.array(ratios)
+    per_hinge = np.median(r, axis=0)
+    return {
+        "design": ref.name, "terrain": ref.terrain, "seed": seed, "reward": result.reward,
+        "hinges": len(hinges), "median": float(np.median(r)),
+        "p5": float(np.percentile(r, 5)), "p95": float(np.percentile(r, 95)),
+        "hinge_median_min": float(per_hinge.min()), "hinge_median_max": float(per_hinge.max()),
+    }  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="paper", choices=list(PROFILES))
@@ -252,6 +296,11 @@ def main() -> None:
     parser.add_argument("--cost", action="store_true", help="also measure rollout speed")
     parser.add_argument("--cost-repeat", type=int, default=5)
     parser.add_argument("--skip-passive", action="store_true")
+    parser.add_argument(
+        "--pose-inertia",
+        action="store_true",
+        help="only measure the effective inertia along episodes (module docstring)",
+    )
     args = parser.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
     contacts = args.contact or ["default"]
@@ -265,6 +314,23 @@ def main() -> None:
     ]
     t0 = time.perf_counter()
     out: dict = {"profile": args.profile, "seeds": seeds, "passive": [], "rewards": []}
+    if args.pose_inertia:
+        print(f"effective inertia along {args.profile}-profile episodes / the start pose's")
+        print(f"{'design':18} {'seed':>4} {'reward':>6} {'median':>6} {'5-95 %':>11} "
+              f"{'hinge medians':>13}")  # fmt: skip
+        jobs = [(ref, args.profile, seed) for ref in REFERENCES if ref.reward for seed in seeds]
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            out["pose_inertia"] = list(pool.map(pose_inertia, *zip(*jobs, strict=True)))
+        for r in out["pose_inertia"]:
+            print(
+                f"{r['design']:18} {r['seed']:4} {r['reward']:6.3f} {r['median']:6.2f} "
+                f"{r['p5']:5.2f}-{r['p95']:5.2f} "
+                f"{r['hinge_median_min']:6.2f}-{r['hinge_median_max']:5.2f}"
+            )
+        if args.json:
+            with open(args.json, "w") as fh:
+                json.dump(out, fh, indent=1)
+        return
 
     if args.cost:
         print(f"cost: mujoco.rollout steps/s, 1 thread, best of {args.cost_repeat}, interleaved")
