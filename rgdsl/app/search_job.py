@@ -12,7 +12,9 @@ Two policies live here because they decide which stored results a run may reuse:
 - GHS's ε schedule spans the run: its ``num_iterations`` (the paper's N, the total number of
   iterations) is the request's ``iterations`` unless the backend options set it, and a store
   being resumed keeps the length it started with, so a larger ``iterations`` continues the
-  same search instead of being refused as another one (:func:`schedule_length`).
+  same search instead of being refused as another one (:func:`schedule_length`). A resumed
+  store likewise keeps its network's numerics (GHS's ``dtype``) unless the options set them,
+  so a store started when float64 was the default resumes in float64.
 - MuJoCo threads per evaluation: ``jobs`` evaluations at once may never need more cores than
   this machine has; on Ray each task asks the scheduler for its threads' CPUs
   (:func:`threads_per_evaluation`). Threads do not change results, so they are no part of the
@@ -224,27 +226,49 @@ def default_store_path(backend: str) -> Path:
     return Path(f"search-{backend}-{stamp}.sqlite")
 
 
+#: backend settings a resumed store keeps when the request leaves them unset, with the type
+#: each must have in the store: the ε schedule's length (it spans the run) and the network's
+#: numerics (a new search's default may change; a running search's may not)
+KEPT_ON_RESUME: dict[str, type] = {"num_iterations": int, "dtype": str}
+
+
 def schedule_length(
     config_type: type, values: dict[str, Any], iterations: int, store_path: Path | None
 ) -> dict[str, Any]:
     """``values`` with a backend's ``num_iterations`` (GHS's ε schedule, the paper's N: the
-    run's total iterations) set to ``iterations`` unless ``values`` sets it. A store being
-    resumed keeps the length it was started with, so a larger ``iterations`` continues the
-    same search; a backend without the field is left alone."""
-    if "num_iterations" in values or "num_iterations" not in {f.name for f in fields(config_type)}:
+    run's total iterations) set to ``iterations`` unless ``values`` sets it, and with every
+    other :data:`KEPT_ON_RESUME` setting the config has and ``values`` leaves unset taken
+    from the store being resumed. So a larger ``iterations`` continues the same search, and a
+    store keeps the numerics it was started with; a backend without the fields is left alone.
+    """
+    names = {f.name for f in fields(config_type)}
+    unset = [k for k in KEPT_ON_RESUME if k in names and k not in values]
+    if not unset:
         return values
-    if store_path is not None and Path(store_path).exists():
-        from rgdsl.diag import StoreError
-        from rgdsl.store import Store
+    started = _started_with(store_path)
+    out = dict(values)
+    for key in unset:
+        value = started.get(key)
+        if isinstance(value, KEPT_ON_RESUME[key]) and not isinstance(value, bool):
+            out[key] = value
+        elif key == "num_iterations":
+            out[key] = iterations
+    return out
 
-        try:
-            with Store.open(store_path) as old:
-                started = old.meta.search_config.get("num_iterations")
-        except StoreError:
-            started = None  # Store.open_or_create reports what is wrong with the file
-        if isinstance(started, int):
-            return {**values, "num_iterations": started}
-    return {**values, "num_iterations": iterations}
+
+def _started_with(store_path: Path | None) -> dict[str, Any]:
+    """The backend settings of the store at ``store_path`` (empty: no store, or one that
+    cannot be read, which Store.open_or_create then reports)."""
+    if store_path is None or not Path(store_path).exists():
+        return {}
+    from rgdsl.diag import StoreError
+    from rgdsl.store import Store
+
+    try:
+        with Store.open(store_path) as old:
+            return dict(old.meta.search_config)
+    except StoreError:
+        return {}
 
 
 def _version() -> str:

@@ -87,7 +87,30 @@ def test_a_resumed_ghs_store_keeps_the_schedule_length_it_started_with(
     store = tmp_path / "ghs.sqlite"
     cheap = {"num_samples": 2, "opt_iter": 1}
     prepare_search(_request(store, backend="ghs", iterations=1, options=cheap)).run()
-    assert schedule_length(GHSConfig, {}, 10, store) == {"num_iterations": 1}
+    assert schedule_length(GHSConfig, {}, 10, store)["num_iterations"] == 1
+
+
+def test_a_resumed_ghs_store_keeps_the_numerics_it_started_with(
+    tmp_path: Path, no_mujoco: None
+) -> None:
+    """A store started in float64 (the default before float32) resumes in float64 when the
+    run leaves dtype unset, and continues the same search."""
+    store = tmp_path / "ghs.sqlite"
+    cheap = {"num_samples": 2, "opt_iter": 1}
+    first = prepare_search(
+        _request(store, backend="ghs", iterations=1, options={**cheap, "dtype": "float64"})
+    ).run()
+    assert schedule_length(GHSConfig, {}, 10, store) == {"num_iterations": 1, "dtype": "float64"}
+    again = prepare_search(_request(store, backend="ghs", iterations=2, options=cheap)).run()
+    assert (first.summary.iterations_done, again.resumed, again.summary.iterations_done) == (
+        1,
+        True,
+        2,
+    )
+
+
+def test_a_new_ghs_search_leaves_its_numerics_to_the_config_default() -> None:
+    assert "dtype" not in schedule_length(GHSConfig, {}, 10, None)
 
 
 def test_threads_default_to_this_machines_cores_shared_by_the_jobs() -> None:

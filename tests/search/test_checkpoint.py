@@ -92,7 +92,7 @@ def test_a_checkpoint_is_versioned_json(saved: dict[str, bytes]) -> None:
 def test_ghs_weights_are_stored_as_arrays_not_pickles(saved: dict[str, bytes]) -> None:
     model = json.loads(saved["ghs"])["state"]["model"]
     assert all(set(v) == {"dtype", "shape", "data"} for v in model.values())
-    assert {v["dtype"] for v in model.values()} == {"float64"}
+    assert {v["dtype"] for v in model.values()} == {"float32"}  # the default numerics
 
 
 @pytest.mark.parametrize("dtype", ["float64", "float32", "int64", "bool", "uint8"])

@@ -86,7 +86,6 @@ PAPER_DEFAULTS = {
         "states_pool_capacity": 10_000_000,  # §6.5: 1e7
         "max_nodes": 80,  # §6.5 / §6.6: DiffPool sized for 80 nodes
         "invalid_reward": -2.0,  # §6.5 step 4
-        "dtype": "float64",  # §6.5: torch default dtype float64
         "num_threads": 1,  # §6.5: torch uses one thread
     },
 }
@@ -96,6 +95,14 @@ PAPER_DEFAULTS = {
 def test_builtin_configs_default_to_the_paper_and_the_original_code(name: str) -> None:
     cfg = get_backend(name).Config()
     assert {k: getattr(cfg, k) for k in PAPER_DEFAULTS[name]} == PAPER_DEFAULTS[name]
+
+
+def test_ghs_departs_from_the_originals_float64_only_by_default() -> None:
+    """§6.5: the original computes in float64; rgdsl's default is float32 (issue 14: the same
+    learning curves at half the cost), and float64 is one option away."""
+    from rgdsl.search.ghs import GHSConfig
+
+    assert GHSConfig().dtype == "float32"
 
 
 def test_search_modules_do_not_import_torch_or_mujoco() -> None:

@@ -53,10 +53,12 @@ N-fold and one driver keeps many workers busy (docs/search.md, "Parallelism and 
 
 ``-j 1`` is the algorithm above, unchanged.
 
-Numerics are float64 by default, like the original
-(``torch.set_default_dtype(float64)``); ``dtype="float32"`` (with Adam's fused kernel) cuts
-the learning phase by about 45 % (``benchmarks/bench_ghs_overhead.py``, docs/search.md) and
-its proposals leave float64's within a few iterations, so it is not the default. torch uses
+Numerics are float32 by default, with Adam's fused kernel: about half the learning phase's
+and the network's time of the original's float64 (``torch.set_default_dtype(float64)``),
+with the same learning curves over seeds (docs/search.md, "GHS's learning phase");
+``dtype="float64"`` is the original's numerics, exactly. The proposals of the two leave each
+other within a few iterations, as a near tie between two predicted values falls the other
+way. A store started in float64 resumes in float64 (``rgdsl.app.search_job``). torch uses
 ``num_threads`` threads (the original: 1), which also keeps runs reproducible.
 """
 
@@ -115,7 +117,8 @@ class GHSConfig:
     max_candidate_tries: int = bounded(1000, 1)
     #: skip next states that cannot be finished within the depth limit (see the module notes)
     prune_unfinishable: bool = True
-    dtype: str = "float64"
+    #: the network's numerics: "float32" (fast) or "float64" (the original's, exactly)
+    dtype: str = "float32"
     num_threads: int = bounded(1, 1)
     #: GNN inputs kept in memory (about 10 kB each for standard-grammar designs)
     feature_cache: int = bounded(20_000, 0)
