@@ -206,10 +206,8 @@ def test_padding_does_not_change_a_graphs_value() -> None:
     assert alone[0].item() == pytest.approx(padded[0].item(), abs=1e-10)
 
 
-@pytest.mark.parametrize("dtype", [torch.float64, torch.float32])
-def test_the_searchs_value_path_is_the_original_network_bit_for_bit(dtype: torch.dtype) -> None:
-    """``ValueNet.value`` drops the unused DiffPool losses and shares per-level terms: the
-    values and every parameter's gradient must still be exactly those of ``forward``."""
+def _both_paths(dtype: torch.dtype) -> list[tuple[torch.Tensor, list[torch.Tensor]]]:
+    """Values and parameter gradients of ``forward`` and of ``value`` on one batch of trees."""
     torch.manual_seed(0)
     net = ValueNet(6, max_nodes=16).to(dtype)
     graphs = []
@@ -226,9 +224,24 @@ def test_the_searchs_value_path_is_the_original_network_bit_for_bit(dtype: torch
         values = run()
         (values * torch.arange(1, 4, dtype=dtype)).sum().backward()
         results.append((values.detach(), [p.grad.clone() for p in net.parameters()]))
-    (v1, g1), (v2, g2) = results
+    return results
+
+
+def test_the_searchs_value_path_is_the_original_network_bit_for_bit_in_float64() -> None:
+    """``ValueNet.value`` drops the unused DiffPool losses and shares per-level terms: in the
+    original's numerics its values and every parameter's gradient are exactly ``forward``'s."""
+    (v1, g1), (v2, g2) = _both_paths(torch.float64)
     assert torch.equal(v1, v2)
     assert all(torch.equal(a, b) for a, b in zip(g1, g2, strict=True))
+
+
+def test_the_float32_value_path_is_the_same_function_to_float32_rounding() -> None:
+    """In float32 each level's adjacency is normalised once ((adj/deg) @ x, not
+    (adj @ x)/deg): the same values and gradients, rounding apart."""
+    (v1, g1), (v2, g2) = _both_paths(torch.float32)
+    assert torch.allclose(v1, v2, rtol=1e-5, atol=1e-6)
+    for a, b in zip(g1, g2, strict=True):
+        assert torch.allclose(a, b, rtol=1e-4, atol=1e-6 * float(a.abs().max()) + 1e-9)
 
 
 def test_learning_never_re_derives_a_proposed_designs_states(

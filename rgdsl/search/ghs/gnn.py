@@ -16,10 +16,15 @@ norm is off in the original and absent here.
 The clusters are ``ceil(0.25 · max_nodes)`` then ``ceil(0.25 ·`` that ``)``: 80 → 20 → 5. The
 DiffPool link and entropy losses are computed and returned but, as in the original, not trained.
 
-:meth:`ValueNet.value` is the search's path: the same values and gradients bit for bit (the
-same operations in the same order), without the two unused losses, and with each level's
-self-loops, degree normalisation and mask computed once instead of once per convolution
-(together about a third of a learning step's forward pass).
+:meth:`ValueNet.value` is the search's path, without the two unused losses and with each
+level's self-loops, degree normaliser and mask computed once instead of once per convolution
+(together about a third of a learning step's forward pass). In float64 (the original's
+numerics) it gives the same values and gradients as ``forward`` bit for bit: the same
+operations in the same order. In float32, which is not the original's arithmetic anyway, each
+level's adjacency is divided by its degrees once, so a convolution aggregates
+``(adj / deg) @ x`` instead of ``(adj @ x) / deg``: the same function (rounding apart), with
+one division per level instead of one per convolution and none in each convolution's
+backward pass (a learning phase about 14 % cheaper).
 """
 
 from __future__ import annotations
@@ -78,17 +83,22 @@ class _Level:
     """One graph level's adjacency (with self-loops if asked), its degree normaliser
     (``DenseSAGEConv``'s ``adj.sum(-1).clamp(min=1)``) and the float node mask.
 
-    The normaliser is shared only where the adjacency is an input: a pooled adjacency is
-    trained through, and one shared normaliser would sum its three convolutions' gradients
-    in another order than three separate ones do (a last-bit difference)."""
+    Exact (float64): the normaliser is shared only where the adjacency is an input: a pooled
+    adjacency is trained through, and one shared normaliser would sum its three
+    convolutions' gradients in another order than three separate ones do (a last-bit
+    difference). Otherwise (float32) the adjacency is normalised once, here, for every
+    convolution of the level (the module docstring)."""
 
     def __init__(self, adj: torch.Tensor, mask: torch.Tensor | None, *, add_loop: bool) -> None:
         if add_loop:
             adj = adj.clone()
             idx = torch.arange(adj.shape[-1])
             adj[:, idx, idx] = 1.0
+        self.normalised = adj.dtype != torch.float64
+        if self.normalised:
+            adj = adj / _degree(adj)
         self.adj = adj
-        self.degree = None if adj.requires_grad else _degree(adj)
+        self.degree = None if adj.requires_grad or self.normalised else _degree(adj)
         b, n, _ = adj.size()
         self.mask = None if mask is None else mask.view(b, n, 1).to(adj.dtype)
 
@@ -100,7 +110,8 @@ def _degree(adj: torch.Tensor) -> torch.Tensor:
 def _sage(conv: DenseSAGEConv, x: torch.Tensor, level: _Level) -> torch.Tensor:
     """``DenseSAGEConv.forward`` (normalize=False) with the level's extras precomputed."""
     out = torch.matmul(level.adj, x)
-    out = out / (_degree(level.adj) if level.degree is None else level.degree)
+    if not level.normalised:
+        out = out / (_degree(level.adj) if level.degree is None else level.degree)
     out = conv.lin_rel(out) + conv.lin_root(x)
     if level.mask is not None:
         out = out * level.mask
@@ -153,7 +164,8 @@ class ValueNet(nn.Module):
     def value(
         self, x: torch.Tensor, adj: torch.Tensor, mask: torch.Tensor | None = None
     ) -> torch.Tensor:
-        """``forward(x, adj, mask)[0]``, bit for bit, at about two thirds of the cost."""
+        """``forward(x, adj, mask)[0]`` at about two thirds of the cost: bit for bit in
+        float64, to float32's rounding in float32 (the module docstring)."""
         level = _Level(adj, mask, add_loop=True)
         s = self.gnn1_pool.fast(x, level)
         x = self.gnn1_embed.fast(x, level)
