@@ -12,7 +12,7 @@ Two policies live here because they decide which stored results a run may reuse:
 - GHS's ε schedule spans the run: its ``num_iterations`` (the paper's N, the total number of
   iterations) is the request's ``iterations`` unless the backend options set it, and a store
   being resumed keeps the length it started with, so a larger ``iterations`` continues the
-  same search instead of being refused as another one (:func:`schedule_length`). A resumed
+  same search instead of being refused as another one (:func:`backend_settings`). A resumed
   store likewise keeps its network's numerics (GHS's ``dtype``) unless the options set them,
   so a store started when float64 was the default resumes in float64.
 - MuJoCo threads per evaluation: ``jobs`` evaluations at once may never need more cores than
@@ -45,10 +45,10 @@ __all__ = [
     "SearchJob",
     "SearchRequest",
     "SearchRun",
+    "backend_settings",
     "cores",
     "default_store_path",
     "prepare_search",
-    "schedule_length",
     "search_executor",
     "threads_per_evaluation",
 ]
@@ -176,7 +176,7 @@ def prepare_search(request: SearchRequest) -> SearchJob:
 
     r = request
     cls = get_backend(r.backend)
-    values = schedule_length(cls.Config, dict(r.options), r.iterations, r.store_path)
+    values = backend_settings(cls.Config, dict(r.options), r.iterations, r.store_path)
     config = cls.config_from_dict(values)
     grammar = load_grammar_arg(r.grammar)
     space = GrammarSpace(grammar, max_depth=r.depth)
@@ -232,14 +232,21 @@ def default_store_path(backend: str) -> Path:
 KEPT_ON_RESUME: dict[str, type] = {"num_iterations": int, "dtype": str}
 
 
-def schedule_length(
+def backend_settings(
     config_type: type, values: dict[str, Any], iterations: int, store_path: Path | None
 ) -> dict[str, Any]:
-    """``values`` with a backend's ``num_iterations`` (GHS's ε schedule, the paper's N: the
-    run's total iterations) set to ``iterations`` unless ``values`` sets it, and with every
-    other :data:`KEPT_ON_RESUME` setting the config has and ``values`` leaves unset taken
-    from the store being resumed. So a larger ``iterations`` continues the same search, and a
-    store keeps the numerics it was started with; a backend without the fields is left alone.
+    """The backend settings a run uses: ``values``, plus each :data:`KEPT_ON_RESUME` setting
+    the config has and ``values`` leaves unset, taken from the store at ``store_path`` when
+    there is one. Without a store, ``num_iterations`` (GHS's ε schedule, the paper's N) is
+    the run's ``iterations`` and the rest keep their config defaults. So a larger
+    ``iterations`` continues the same search, and a store keeps the numerics it was started
+    with; a backend without these fields is left alone.
+
+    Examples
+    --------
+    >>> from rgdsl.search.ghs import GHSConfig
+    >>> backend_settings(GHSConfig, {"lr": 0.001}, 150, None)
+    {'lr': 0.001, 'num_iterations': 150}
     """
     names = {f.name for f in fields(config_type)}
     unset = [k for k in KEPT_ON_RESUME if k in names and k not in values]

@@ -10,8 +10,8 @@ import pytest
 
 from rgdsl.app.search_job import (
     SearchRequest,
+    backend_settings,
     prepare_search,
-    schedule_length,
     threads_per_evaluation,
 )
 from rgdsl.diag import ConfigError
@@ -69,25 +69,25 @@ def test_an_async_search_records_its_schedule_in_the_identity(tmp_path: Path) ->
 
 
 def test_ghs_schedule_spans_the_requested_iterations() -> None:
-    assert schedule_length(GHSConfig, {}, 150, None) == {"num_iterations": 150}
+    assert backend_settings(GHSConfig, {}, 150, None) == {"num_iterations": 150}
 
 
-def test_an_explicit_schedule_length_wins_over_the_iterations() -> None:
+def test_an_explicit_backend_settings_wins_over_the_iterations() -> None:
     values = {"num_iterations": 40}
-    assert schedule_length(GHSConfig, values, 150, None) == values
+    assert backend_settings(GHSConfig, values, 150, None) == values
 
 
 def test_a_backend_without_a_schedule_is_left_alone() -> None:
-    assert schedule_length(RandomSearchConfig, {}, 150, None) == {}
+    assert backend_settings(RandomSearchConfig, {}, 150, None) == {}
 
 
-def test_a_resumed_ghs_store_keeps_the_schedule_length_it_started_with(
+def test_a_resumed_ghs_store_keeps_the_backend_settings_it_started_with(
     tmp_path: Path, no_mujoco: None
 ) -> None:
     store = tmp_path / "ghs.sqlite"
     cheap = {"num_samples": 2, "opt_iter": 1}
     prepare_search(_request(store, backend="ghs", iterations=1, options=cheap)).run()
-    assert schedule_length(GHSConfig, {}, 10, store)["num_iterations"] == 1
+    assert backend_settings(GHSConfig, {}, 10, store)["num_iterations"] == 1
 
 
 def test_a_resumed_ghs_store_keeps_the_numerics_it_started_with(
@@ -100,7 +100,7 @@ def test_a_resumed_ghs_store_keeps_the_numerics_it_started_with(
     first = prepare_search(
         _request(store, backend="ghs", iterations=1, options={**cheap, "dtype": "float64"})
     ).run()
-    assert schedule_length(GHSConfig, {}, 10, store) == {"num_iterations": 1, "dtype": "float64"}
+    assert backend_settings(GHSConfig, {}, 10, store) == {"num_iterations": 1, "dtype": "float64"}
     again = prepare_search(_request(store, backend="ghs", iterations=2, options=cheap)).run()
     assert (first.summary.iterations_done, again.resumed, again.summary.iterations_done) == (
         1,
@@ -110,7 +110,7 @@ def test_a_resumed_ghs_store_keeps_the_numerics_it_started_with(
 
 
 def test_a_new_ghs_search_leaves_its_numerics_to_the_config_default() -> None:
-    assert "dtype" not in schedule_length(GHSConfig, {}, 10, None)
+    assert "dtype" not in backend_settings(GHSConfig, {}, 10, None)
 
 
 def test_threads_default_to_this_machines_cores_shared_by_the_jobs() -> None:
