@@ -246,6 +246,7 @@ def row_of(run: dict[str, Any], args: argparse.Namespace) -> dict[str, Any]:
     return {
         "variant": run["identity"]["variant"],
         "seed": run["identity"]["seed"],
+        "numerics": numerics_of(run, args.results),
         "minutes": minutes,
         "evaluations": len(seen),
         "full": sum(t.reward is not None for t in seen),
@@ -254,6 +255,25 @@ def row_of(run: dict[str, Any], args: argparse.Namespace) -> dict[str, Any]:
         "complete": complete,
         "wall_min": run.get("wall_s", 0.0) / 60,
     }
+
+
+def numerics_of(run: dict[str, Any], folder: Path) -> str:
+    """The GHS network's dtype a run's store records (``-`` for random search): float32 became
+    the default on 2026-12-15, and a resumed store keeps its own, so a table may mix them."""
+    from rgdsl.diag import StoreError
+    from rgdsl.store import Store
+
+    if run["identity"]["backend"] != "ghs":
+        return "-"
+    stem = f"{run['identity']['variant']}-s{run['identity']['seed']}"
+    for path in (folder / f"{stem}.sqlite", folder / f"{stem}.evaluations.db"):
+        if path.exists():
+            try:
+                with Store.open(path) as store:
+                    return str(store.meta.search_config.get("dtype", "?"))
+            except StoreError:
+                continue
+    return "?"
 
 
 def mins(x: float) -> str:
@@ -267,18 +287,18 @@ def print_tables(rows: list[dict[str, Any]], args: argparse.Namespace) -> None:
         f"{args.profile}-profile reward >= {args.threshold}, cap {args.cap:g} CPU-min per run"
     )
     print(
-        f"| variant | seed | CPU-min to walker | evaluations | at {args.profile} profile "
-        f"| best {args.profile} reward | CPU-min spent |"
+        f"| variant | seed | GHS numerics | CPU-min to walker | evaluations | at {args.profile} "
+        f"profile | best {args.profile} reward | CPU-min spent |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         found = mins(r["minutes"]) if r["minutes"] is not None else f"> {args.cap:g}"
         if not r["complete"]:
             found = f"unfinished (> {mins(r['spent_min'])})"
         best = "-" if r["best"] is None else f"{r['best']:.3f}"
         print(
-            f"| {r['variant']} | {r['seed']} | {found} | {r['evaluations']} | {r['full']} | {best} "
-            f"| {mins(r['spent_min'])} |"
+            f"| {r['variant']} | {r['seed']} | {r['numerics']} | {found} | {r['evaluations']} "
+            f"| {r['full']} | {best} | {mins(r['spent_min'])} |"
         )
     print("\n| variant | runs | walkers | median CPU-min | range CPU-min |")
     print("|---|---|---|---|---|")
