@@ -66,9 +66,8 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|---|")
     for path in sorted(args.results.glob("random-screen-s*.json")):
         run = json.loads(path.read_text())
-        db = path.with_suffix("").with_suffix(".evaluations.db")
-        live = path.with_suffix(".sqlite")
-        source = live if live.exists() else db
+        live = path.with_suffix(".sqlite")  # the run's store, else its committed copy
+        source = live if live.exists() else path.with_name(f"{path.stem}.evaluations.db")
         with Store.open(source) as store:
             records = list(store.iter_evaluations())[: len(run["ticks"])]
         for floor in args.floors:

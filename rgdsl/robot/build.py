@@ -24,11 +24,10 @@ from collections import deque
 
 import networkx as nx
 
-from rgdsl.derive.attrs import JointAttrs, LinkAttrs
+from rgdsl.derive.attrs import JointAttrs, LinkAttrs, is_body_radius
 from rgdsl.derive.design import ordered_edges
 from rgdsl.derive.rule import EdgeLabel, NodeLabel
 from rgdsl.diag import DeriveError
-from rgdsl.robot.mass import BODY_RADIUS
 from rgdsl.robot.model import Link, Robot
 
 __all__ = [
@@ -222,7 +221,7 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
         density = body_density(fields)
         if density is not None:
             for f in fields:
-                if _is_body_radius(f["radius"]):
+                if is_body_radius(f["radius"]):
                     f["density"] = density
     links = tuple(
         Link(
@@ -241,13 +240,9 @@ def build_robot(G: nx.MultiDiGraph, *, normalize_mass: bool = True) -> Robot:
     return Robot(links)
 
 
-def _is_body_radius(radius: float) -> bool:
-    return abs(radius - BODY_RADIUS) <= 1e-8 + 1e-5 * BODY_RADIUS
-
-
 def body_density(fields: list[dict]) -> float | None:
     """The normalised body density (:mod:`rgdsl.robot.mass`), or None without body links."""
-    body = [f for f in fields if _is_body_radius(f["radius"])]
+    body = [f for f in fields if is_body_radius(f["radius"])]
     total = sum(f["length"] for f in body)
     if not body or total <= 0.0:
         return None

@@ -59,7 +59,7 @@ def export_csv(store: Store, out: TextIO) -> int:
                 r.iteration,
                 str(list(r.rule_indices)),
                 r.eval_seed,
-                "None" if r.reward is None else repr(r.reward),
+                _number(r.reward),
                 r.design_hash,
                 int(r.valid),
                 r.reason,
@@ -89,9 +89,11 @@ def _terrain_rewards(store: Store) -> dict[str, dict[tuple[str, int], float | No
 
 
 def _cell(rewards: dict[tuple[str, int], float | None], key: tuple[str, int]) -> str:
-    if key not in rewards:
-        return ""
-    reward = rewards[key]
+    return _number(rewards[key]) if key in rewards else ""
+
+
+def _number(reward: float | None) -> str:
+    """A reward as the original's logs write it (``None``: no result)."""
     return "None" if reward is None else repr(reward)
 
 
@@ -217,7 +219,7 @@ def _fidelity_of(row: OriginalRow) -> dict[str, Any]:
         screen_reward = _parse_result(screen) if screen else None
     except ValueError:
         raise ValueError(f"screen_reward {screen!r} is not a number") from None
-    if not stopped.isdigit() and stopped:
+    if stopped and not stopped.isdigit():
         raise ValueError(f"stopped_at {stopped!r} is not a control step (a whole number)")
     if fidelity == "screen" and row.result is not None:
         raise ValueError("a screened-out row (fidelity 'screen') has a result; it has none")
