@@ -5,7 +5,7 @@ Depends on networkx only (no parser, no robot): rules can be built directly in P
 
 from __future__ import annotations
 
-from rgdsl.derive.apply import apply_rule
+from rgdsl.derive.apply import apply_rule, rewrite
 from rgdsl.derive.attrs import JointAttrs, LinkAttrs
 from rgdsl.derive.bounds import CompletionBound
 from rgdsl.derive.count import CountResult, count_designs
@@ -24,8 +24,11 @@ from rgdsl.derive.designfile import Design, load_design, save_design
 from rgdsl.derive.grammar import ComponentType, Grammar, Symbol
 from rgdsl.derive.hashing import (
     HASH_VERSION,
+    INCREMENTAL_LIMIT,
     ExactKeyTable,
     canonical_hash,
+    canonical_hash_reusing,
+    carried_subtrees,
     hash_is_exact,
     same_design,
 )
@@ -42,6 +45,7 @@ from rgdsl.diag import DeriveError, NoMatchError
 
 __all__ = [
     "HASH_VERSION",
+    "INCREMENTAL_LIMIT",
     "CompletionBound",
     "ComponentType",
     "CountResult",
@@ -67,6 +71,8 @@ __all__ = [
     "applicable_rules",
     "apply_rule",
     "canonical_hash",
+    "canonical_hash_reusing",
+    "carried_subtrees",
     "count_designs",
     "derive",
     "first_applicable_match",
@@ -83,6 +89,7 @@ __all__ = [
     "random_derivation",
     "replay",
     "replay_indices",
+    "rewrite",
     "same_design",
     "save_design",
 ]

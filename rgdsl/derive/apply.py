@@ -25,7 +25,7 @@ from rgdsl.derive.match import Match, is_applicable
 from rgdsl.derive.rule import NodeLabel, Rule
 from rgdsl.diag import DeriveError
 
-__all__ = ["apply_rule"]
+__all__ = ["apply_rule", "rewrite"]
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,16 @@ def apply_rule(
     check
         Refuse a match that breaks the dangling condition (raises :class:`DeriveError`).
     """
+    return rewrite(G, rule, match, step=step, check=check)[0]
+
+
+def rewrite(
+    G: nx.MultiDiGraph, rule: Rule, match: Match, *, step: int | None = None, check: bool = True
+) -> tuple[nx.MultiDiGraph, list[int]]:
+    """:func:`apply_rule`, also returning where each host node went: ``new_id[v]`` is host
+    node ``v``'s id in the new graph, ``-1`` for a node the rule deleted. What is known about
+    the host's untouched parts (their subtree hashes, say) carries over through it.
+    """
     if check and not is_applicable(rule, G, match):
         raise DeriveError(
             f"rule {rule.name!r} cannot apply at nodes {list(match.nodes)}: a node it deletes "
@@ -151,4 +161,4 @@ def apply_rule(
         if step is not None:
             created["step"] = step
         edges.append((rhs_id[e.source], rhs_id[e.target], created))
-    return assemble(attrs, edges)
+    return assemble(attrs, edges), new_id

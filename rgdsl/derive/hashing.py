@@ -34,7 +34,7 @@ The original's ``std::hash<Graph>`` is a local invariant that merges non-isomorp
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import fields
 from typing import Any
 
@@ -44,9 +44,12 @@ from rgdsl.derive.rule import EdgeLabel, NodeLabel
 
 __all__ = [
     "HASH_VERSION",
+    "INCREMENTAL_LIMIT",
     "ExactKeyTable",
     "canonical_hash",
+    "canonical_hash_reusing",
     "canonical_string",
+    "carried_subtrees",
     "design_key",
     "edge_key",
     "hash_is_exact",
@@ -170,6 +173,87 @@ def _tree_string(G: nx.MultiDiGraph, root: int) -> str:
             bracket, c = kids[i]
             stack.append(("," + bracket if i else bracket, c))
     return "".join(out)
+
+
+#: :func:`canonical_hash_reusing` keeps per-subtree strings only for designs up to this many
+#: nodes: a subtree's string holds its whole subtree, so their total length grows with size
+#: times depth (quadratic on a long chain), where :func:`_tree_string` stays near-linear.
+INCREMENTAL_LIMIT = 256
+
+
+def canonical_hash_reusing(
+    G: nx.MultiDiGraph, known: dict[int, str] | None = None
+) -> tuple[str, dict[int, str] | None]:
+    """:func:`canonical_hash` of ``G`` and the serialisation ``s(v)`` of every subtree, reusing
+    the subtrees in ``known`` (node → ``s(node)`` of *this* graph, e.g. from
+    :func:`carried_subtrees`).
+
+    A search hashes every next state of every state it walks, and a rewrite changes one
+    subtree's ancestors only: the other subtrees' strings carry over, so a next state costs its
+    changed path instead of its whole design. The hash is the one :func:`canonical_hash`
+    gives, character for character: siblings are ordered by ``(edge labels, s(child))``, which
+    is the rank order of :func:`_tree_string` (its docstring). The subtree strings are
+    ``None`` (and the hash computed in full) for a design that is not a rooted multi-tree or
+    has more than :data:`INCREMENTAL_LIMIT` nodes.
+
+    Examples
+    --------
+    >>> from rgdsl.derive.grammar import Grammar
+    >>> from rgdsl.derive.design import initial_graph
+    >>> G = initial_graph(Grammar("g", "s", 1, (), ()))
+    >>> h, strings = canonical_hash_reusing(G)
+    >>> h == canonical_hash(G), sorted(strings)
+    (True, [0])
+    """
+    root = _multitree_root(G) if len(G) <= INCREMENTAL_LIMIT else None
+    if root is None:
+        return canonical_hash(G), None
+    strings = dict(known) if known else {}
+    nodes, succ = G._node, G._succ
+    stack = [root]
+    while stack:
+        v = stack[-1]
+        if v in strings:
+            stack.pop()
+            continue
+        todo = [c for c in succ[v] if c not in strings]
+        if todo:
+            stack.extend(todo)
+            continue
+        stack.pop()
+        parts = sorted(
+            (
+                "[" + ",".join(sorted(edge_key(d["label"]) for d in edges.values())) + "]",
+                strings[c],
+            )
+            for c, edges in succ[v].items()
+        )
+        strings[v] = (
+            "(" + node_key(nodes[v]["label"]) + "|" + ",".join(b + t for b, t in parts) + ")"
+        )
+    text = f"rgdsl-tree-v{HASH_VERSION}:" + strings[root]
+    return hashlib.sha256(text.encode()).hexdigest(), strings
+
+
+def carried_subtrees(
+    G: nx.MultiDiGraph, strings: dict[int, str], new_id: list[int], rewritten: Iterable[int]
+) -> dict[int, str]:
+    """The subtree strings of ``G`` that hold in the graph a rewrite of ``G`` produced,
+    renumbered: every subtree except those of the ``rewritten`` nodes (the match) and their
+    ancestors. ``new_id[v]`` is host node ``v``'s id in the new graph (see
+    :func:`~rgdsl.derive.apply.rewrite`).
+
+    A rule only relabels, deletes or adds edges at matched nodes, so a subtree without one is
+    the same subtree, node for node, in the new graph."""
+    dirty = set(rewritten)
+    stack = list(dirty)
+    pred = G._pred
+    while stack:
+        for p in pred[stack.pop()]:
+            if p not in dirty:
+                dirty.add(p)
+                stack.append(p)
+    return {new_id[v]: text for v, text in strings.items() if v not in dirty}
 
 
 def _wl_string(G: nx.MultiDiGraph) -> str:

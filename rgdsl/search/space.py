@@ -33,6 +33,10 @@ __all__ = ["DEFAULT_MAX_DEPTH", "DesignSpace", "DesignState", "GrammarSpace"]
 DEFAULT_MAX_DEPTH = 40
 #: states whose rules' first matches a :class:`GrammarSpace` keeps (see ``actions``)
 MATCH_CACHE = 64
+#: states whose subtree strings a :class:`GrammarSpace` keeps (see ``step``): a GHS design
+#: phase steps every action of each of its walks' states in one round (16 walks, ~10 actions
+#: each) and walks on from one of those next states in the next round
+SUBTREE_CACHE = 1024
 
 
 @dataclass(frozen=True)
@@ -129,10 +133,31 @@ class GrammarSpace:
         # them: a search steps every action of a state it has just listed, and matching again
         # was a third of a step
         self._matches: OrderedDict[str, tuple[Any, dict[int, Any]]] = OrderedDict()
+        # the subtree strings of the latest states' hashes: a next state's hash reuses every
+        # subtree its rule did not touch, so it costs its changed path, not its design (the
+        # full hash was two thirds of a step)
+        self._subtrees: OrderedDict[str, tuple[Any, dict[int, str]]] = OrderedDict()
 
     def initial(self) -> DesignState:
         graph = self._derive.initial_graph(self.grammar)
-        return DesignState(graph, (), self._derive.canonical_hash(graph))
+        return DesignState(graph, (), self._hash(graph, None))
+
+    def _hash(self, graph: Any, known: dict[int, str] | None) -> str:
+        key, strings = self._derive.canonical_hash_reusing(graph, known)
+        if strings is not None:
+            self._subtrees[key] = (graph, strings)
+            self._subtrees.move_to_end(key)
+            if len(self._subtrees) > SUBTREE_CACHE:
+                self._subtrees.popitem(last=False)
+        return key
+
+    def _strings(self, state: DesignState) -> dict[int, str] | None:
+        """``state``'s subtree strings, from the cache or computed (``None``: not a tree)."""
+        hit = self._subtrees.get(state.key)
+        if hit is not None and hit[0] is state.graph:
+            self._subtrees.move_to_end(state.key)
+            return hit[1]
+        return self._derive.canonical_hash_reusing(state.graph)[1]
 
     def actions(self, state: DesignState) -> list[int]:
         if state.depth >= self.max_depth:
@@ -148,8 +173,14 @@ class GrammarSpace:
             match = self._derive.first_applicable_match(rule, state.graph)
         if match is None:
             raise DeriveError(f"rule {action} ({rule.name!r}) has no applicable match here")
-        graph = self._derive.apply_rule(state.graph, rule, match)
-        return DesignState(graph, (*state.rules, action), self._derive.canonical_hash(graph))
+        graph, new_id = self._derive.rewrite(state.graph, rule, match)
+        strings = self._strings(state)
+        known = (
+            None
+            if strings is None
+            else self._derive.carried_subtrees(state.graph, strings, new_id, match.nodes)
+        )
+        return DesignState(graph, (*state.rules, action), self._hash(graph, known))
 
     def _first_matches(self, state: DesignState) -> dict[int, Any]:
         """Rule index → its first applicable match (``applicable_matches(...)[0]``), for the
