@@ -55,6 +55,8 @@ CONTROL_MODES = ("position", "velocity")
 FEATURE_BASE_WIDTH = 34
 #: the density column (the one body-mass normalisation changes per design)
 DENSITY = 17
+#: the world pose columns (position, rotation, joint axis): the ones a link's path changes
+POSE = slice(24, 34)
 #: :class:`DesignFeatures` forgets its rows when it holds more paths than this (about
 #: 0.7 kB each: a row, a pose and a key)
 PATH_LIMIT = 100_000
@@ -179,6 +181,11 @@ class DesignFeatures:
         #: id -> (the label object, kept alive so that no other label takes its id; its link
         #: fields)
         self._labels_seen: dict[int, tuple[Any, dict]] = {}
+        #: (id(node label), id(edge label), mirrored) -> what a path's row takes from its own
+        #: link and joint alone: the row with its pose columns still to fill, the joint's
+        #: offset, rotation and axis, and the link fields (a few dozen per grammar, where new
+        #: paths are ~10^5)
+        self._locals: dict[tuple[int, int, bool], tuple[np.ndarray, float, Quat, Vec3, dict]] = {}
 
     def __call__(self, G: Any) -> tuple[np.ndarray, np.ndarray]:
         """Features and adjacency of design graph ``G`` (as :func:`robot_features`)."""
@@ -208,28 +215,42 @@ class DesignFeatures:
                 x[body, DENSITY] = density
         return x, adj
 
-    def _new_path(
-        self, key: tuple[int, int, bool, int], label: Any, edge: Any, mirror: bool
-    ) -> int:
+    def _local(
+        self, label: Any, edge: Any, mirror: bool
+    ) -> tuple[np.ndarray, float, Quat, Vec3, dict]:
+        key = (id(label), id(edge), mirror)
+        hit = self._locals.get(key)
+        if hit is not None:
+            return hit
         seen = self._labels_seen.get(id(label))
         if seen is None:
             seen = self._labels_seen[id(label)] = (label, link_fields(label))
         self._labels_seen.setdefault(id(edge), (edge, {}))
         fields = seen[1]
         link = {**fields, **joint_fields(edge, mirror)}
+        row = np.array(
+            _row(link, *_ROOT_POSE, _label_col(self._label_index, link["label"]), len(self.labels))
+        )
+        joint_rot = tuple(float(c) for c in link["joint_rotation"])
+        axis = tuple(float(c) for c in link["joint_axis"])
+        hit = self._locals[key] = (row, link["joint_offset"], joint_rot, axis, fields)
+        return hit
+
+    def _new_path(
+        self, key: tuple[int, int, bool, int], label: Any, edge: Any, mirror: bool
+    ) -> int:
+        row, offset, joint_rot, axis, fields = self._local(label, edge, mirror)
         if key[0] < 0:
             pose = _ROOT_POSE
         else:
             up = key[0]
-            joint_rot = tuple(float(c) for c in link["joint_rotation"])
-            parent_length = self._fields[up]["length"]
-            pose = _pose(*self._poses[up], parent_length, link["joint_offset"], joint_rot)
-        row = _row(link, *pose, _label_col(self._label_index, link["label"]), len(self.labels))
+            pose = _pose(*self._poses[up], self._fields[up]["length"], offset, joint_rot)
         path = len(self._fields)
         if path == len(self._table):
             self._table = np.concatenate([self._table, np.empty_like(self._table)])
             self._body = np.concatenate([self._body, np.zeros_like(self._body)])
         self._table[path] = row
+        self._table[path, POSE] = (*pose[0], *pose[1], *quat_rotate(pose[1], axis))
         self._body[path] = is_body_radius(fields["radius"])
         self._fields.append(fields)
         self._poses.append(pose)
