@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, wait
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +29,7 @@ __all__ = [
     "ExtendProgress",
     "ExtendSummary",
     "Rescored",
+    "as_recorded",
     "combined_records",
     "extend_store",
     "search_evaluator",
@@ -85,6 +86,43 @@ def search_evaluator(
         sim = SimEvaluator(name, profile, dict(overrides), nthread=nthread, actuator=actuator)
         parts.append(TerrainEvaluator(name, sim.identity(), sim))
     return MultiTerrainEvaluator(tuple(parts), combination)
+
+
+def as_recorded(evaluator: Any, meta: Any) -> tuple[Any, dict[str, Any]]:
+    """``evaluator`` and the identity a store with ``meta`` should see for it: its own, with
+    each terrain's contact record in the store's spelling where both name one contact model
+    (:func:`~rgdsl.mjcf.constants.same_contact`).
+
+    Stores made while the contact record still listed MuJoCo's default softness describe the
+    same physics as today's shorter record; without this a resume refused them as another
+    evaluator. A multi-terrain evaluator's parts take their terrain's recorded identity too,
+    since their results are stored under its key."""
+    from rgdsl.search.objectives import MultiTerrainEvaluator
+
+    try:
+        recorded = dict(meta.terrain_evaluators())
+    except ValueError:  # a damaged record: the store's own check reports it on open
+        recorded = {}
+    if isinstance(evaluator, MultiTerrainEvaluator):
+        parts = tuple(
+            replace(p, identity=_contact_as(p.identity, recorded.get(p.terrain)))
+            for p in evaluator.parts
+        )
+        adopted = replace(evaluator, parts=parts)
+        return adopted, adopted.identity()
+    own = evaluator.identity()
+    mine = recorded.get(meta.terrain) if len(recorded) == 1 else None
+    return evaluator, _contact_as(own, mine)
+
+
+def _contact_as(identity: dict[str, Any], recorded: Any) -> dict[str, Any]:
+    from rgdsl.mjcf.constants import same_contact
+
+    theirs = recorded.get("contact") if isinstance(recorded, dict) else None
+    mine = identity.get("contact")
+    if isinstance(theirs, dict) and isinstance(mine, dict) and same_contact(theirs, mine):
+        return {**identity, "contact": theirs}
+    return identity
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 from rgdsl.app.evaluator import SimEvaluator
 from rgdsl.app.execution import cores, search_executor, threads_per_evaluation
 from rgdsl.app.grammars import load_grammar_arg
-from rgdsl.app.multi_terrain import search_evaluator
+from rgdsl.app.multi_terrain import as_recorded, search_evaluator
 from rgdsl.app.screening import Screening
 
 if TYPE_CHECKING:
@@ -190,13 +190,17 @@ def prepare_search(request: SearchRequest) -> SearchJob:
         actuator=r.actuator,
         screening=r.screening,
     )
+    stored = _stored_meta(r.store_path)
+    evaluator, identity = (
+        (evaluator, evaluator.identity()) if stored is None else as_recorded(evaluator, stored)
+    )
     backend = cls(space, config, seed=r.seed)
     meta = SearchMeta(
         grammar_name=grammar.name,
         grammar_hash=grammar.content_hash,
         grammar_text=grammar.source_text or "",
         terrain=",".join(parse_terrains(r.terrain)),
-        evaluator_config=evaluator.identity(),
+        evaluator_config=identity,
         search_config={
             **backend.config_dict(),
             "max_depth": r.depth,
@@ -266,16 +270,23 @@ def backend_settings(
 def _started_with(store_path: Path | None) -> dict[str, Any]:
     """The backend settings of the store at ``store_path`` (empty: no store, or one that
     cannot be read, which Store.open_or_create then reports)."""
+    meta = _stored_meta(store_path)
+    return {} if meta is None else dict(meta.search_config)
+
+
+def _stored_meta(store_path: Path | None) -> SearchMeta | None:
+    """The identity of the store at ``store_path`` (``None``: no store, or one that cannot be
+    read, which Store.open_or_create then reports)."""
     if store_path is None or not Path(store_path).exists():
-        return {}
+        return None
     from rgdsl.diag import StoreError
     from rgdsl.store import Store
 
     try:
         with Store.open(store_path) as old:
-            return dict(old.meta.search_config)
+            return old.meta
     except StoreError:
-        return {}
+        return None
 
 
 def _version() -> str:

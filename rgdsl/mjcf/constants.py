@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 __all__ = [
     "CONDIM",
     "CONE",
@@ -16,6 +18,7 @@ __all__ = [
     "TORSIONAL_FRICTION",
     "contact_friction",
     "contact_identity",
+    "same_contact",
 ]
 
 #: One fixed step of 1/240 s, one substep (the original's default).
@@ -80,3 +83,26 @@ def contact_identity() -> dict[str, object]:
     out: dict[str, object] = {"cone": CONE, "noslip_iterations": NOSLIP_ITERATIONS}
     out.update({k: v for k, v in softness.items() if v != _MUJOCO_SOFTNESS[k]})
     return out
+
+
+def same_contact(recorded: Mapping[str, object], current: Mapping[str, object]) -> bool:
+    """True when two :func:`contact_identity` records name one contact model.
+
+    A softness setting recorded at MuJoCo's own value is the same model as one left out:
+    stores made while :func:`contact_identity` still recorded every setting (it now leaves
+    the default ones out) describe the same physics, and a resume must not refuse them.
+
+    >>> same_contact({"cone": "pyramidal", "noslip_iterations": 0, "impratio": 1.0},
+    ...              contact_identity())
+    True
+    >>> same_contact({"cone": "elliptic", "noslip_iterations": 0}, contact_identity())
+    False
+    """
+
+    def meaning(record: Mapping[str, object]) -> dict[str, object]:
+        return {k: v for k, v in record.items() if _MUJOCO_SOFTNESS.get(k, _NONE) != v}
+
+    return meaning(recorded) == meaning(current)
+
+
+_NONE = object()
