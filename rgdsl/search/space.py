@@ -157,7 +157,9 @@ class GrammarSpace:
         if hit is not None and hit[0] is state.graph:
             self._subtrees.move_to_end(state.key)
             return hit[1]
-        return self._derive.canonical_hash_reusing(state.graph)[1]
+        self._hash(state.graph, None)  # a search steps several actions of the same state
+        hit = self._subtrees.get(state.key)
+        return None if hit is None else hit[1]
 
     def actions(self, state: DesignState) -> list[int]:
         if state.depth >= self.max_depth:
