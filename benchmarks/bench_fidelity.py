@@ -16,9 +16,10 @@ Run: ``.venv/bin/python benchmarks/bench_fidelity.py [--profile paper] [--seeds 
 [--actuator bullet,servo,constraint,clutch] [-j 2] [--json out.json]``; ``--passive-only``
 skips the MPPI runs.
 
-``--contact SPEC`` (repeatable) measures contact models other than the evaluator's: each SPEC
-is ``default`` or ``key=value`` settings joined by ``/``: ``cone=elliptic``, ``noslip=10``,
-``impratio=10``, ``timeconst=0.00833`` (solref time constant, s), ``dampratio=1``,
+``--contact SPEC`` (repeatable) measures contact models other than the default: each SPEC
+is ``default``, a contact model's name (``elliptic``, ``hard``, ``hard-noslip``:
+``rgdsl.mjcf.CONTACT_MODELS``) or ``key=value`` settings joined by ``/``: ``cone=elliptic``,
+``noslip=10``, ``impratio=10``, ``timeconst=0.00833`` (solref time constant, s), ``dampratio=1``,
 ``solimp=0.99:0.999`` (d0:dwidth, or all five values). Each SPEC gets its own rows, labelled
 ``actuator|SPEC``. ``--cost`` adds raw ``mujoco.rollout`` speed (1 thread, 64 × 256 steps of
 random controls from the start pose, on each design's terrain) for every model, measured
@@ -92,60 +93,49 @@ REFERENCES = (
 )
 
 
-#: rgdsl.mjcf.constants names a --contact key sets, and how its text becomes a value
+#: ContactConfig fields a --contact key sets, and how its text becomes a value
 CONTACT_KEYS = {
-    "cone": ("CONE", str),
-    "noslip": ("NOSLIP_ITERATIONS", int),
-    "impratio": ("IMPRATIO", float),
+    "cone": ("cone", str),
+    "noslip": ("noslip_iterations", int),
+    "impratio": ("impratio", float),
 }
 
 
-def contact_settings(spec: str) -> dict[str, object]:
-    """The rgdsl.mjcf.constants values a --contact SPEC stands for (empty for ``default``)."""
-    from rgdsl.mjcf import constants
+def contact_config(spec: str):
+    """The ContactConfig a --contact SPEC stands for: ``default``, a contact model's name
+    (rgdsl.mjcf.CONTACT_MODELS) or ``key=value`` settings over the default."""
+    import dataclasses
 
-    out: dict[str, object] = {}
+    from rgdsl.diag import ConfigError
+    from rgdsl.mjcf.contact import CONTACT_MODELS, ContactConfig
+
     if spec in ("", "default"):
-        return out
-    solref = list(constants.CONTACT_SOLREF)
-    solimp = list(constants.CONTACT_SOLIMP)
+        return ContactConfig()
+    if spec in CONTACT_MODELS:
+        return CONTACT_MODELS[spec]
+    fields: dict[str, object] = {}
+    solref = list(ContactConfig().solref)
+    solimp = list(ContactConfig().solimp)
     for item in spec.split("/"):
         key, _, value = item.partition("=")
         if key in CONTACT_KEYS:
             name, kind = CONTACT_KEYS[key]
-            out[name] = kind(value)
+            fields[name] = kind(value)
         elif key == "timeconst":
             solref[0] = float(value)
-            out["CONTACT_SOLREF"] = tuple(solref)
         elif key == "dampratio":
             solref[1] = float(value)
-            out["CONTACT_SOLREF"] = tuple(solref)
         elif key == "solimp":
             values = [float(v) for v in value.split(":")]
             solimp[: len(values)] = values
-            out["CONTACT_SOLIMP"] = tuple(solimp)
         else:
             raise SystemExit(f"--contact {spec!r}: unknown key {key!r}")
-    return out
-
-
-def use_contact(spec: str) -> dict[str, object]:
-    """Set the contact model of every model built from now on in this process; returns the
-    previous values (for restore_contact)."""
-    from rgdsl.mjcf import constants
-
-    settings = contact_settings(spec)
-    previous = {name: getattr(constants, name) for name in settings}
-    for name, value in settings.items():
-        setattr(constants, name, value)
-    return previous
-
-
-def restore_contact(previous: dict[str, object]) -> None:
-    from rgdsl.mjcf import constants
-
-    for name, value in previous.items():
-        setattr(constants, name, value)
+    try:
+        return dataclasses.replace(
+            ContactConfig(), solref=tuple(solref), solimp=tuple(solimp), **fields
+        )
+    except ConfigError as err:
+        raise SystemExit(f"--contact {spec!r}: {err}") from None
 
 
 def split_label(label: str) -> tuple[str, str]:
@@ -178,11 +168,9 @@ def cost_table(labels: list[str], repeat: int) -> list[dict]:
     for ref in REFERENCES[:3]:
         for label in labels:
             actuator, contact = split_label(label)
-            previous = use_contact(contact)
-            try:
-                models[ref.name, label] = build_model(robot_of(ref), ref.terrain, actuator=actuator)
-            finally:
-                restore_contact(previous)
+            models[ref.name, label] = build_model(
+                robot_of(ref), ref.terrain, actuator=actuator, contact=contact_config(contact)
+            )
     best = dict.fromkeys(models, 0.0)
     for _ in range(repeat):
         for key, model in models.items():
@@ -207,11 +195,7 @@ def passive(ref: Reference, label: str, steps: int = 1000) -> tuple[np.ndarray, 
     from rgdsl.exec.evaluate import build_model
 
     actuator, contact = split_label(label)
-    previous = use_contact(contact)
-    try:
-        model = build_model(robot_of(ref), "flat", actuator=actuator)
-    finally:
-        restore_contact(previous)
+    model = build_model(robot_of(ref), "flat", actuator=actuator, contact=contact_config(contact))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     start = data.qpos[[0, 2]].copy()
@@ -226,14 +210,10 @@ def reward(job: tuple[int, str, str, int]) -> tuple[int, str, int, float | None,
 
     ref = REFERENCES[index]
     actuator, contact = split_label(label)
-    previous = use_contact(contact)
-    try:
-        result = evaluate(
-            robot_of(ref), terrain=ref.terrain, profile=profile, seed=seed, nthread=1,
-            actuator=actuator,
-        )  # fmt: skip
-    finally:
-        restore_contact(previous)
+    result = evaluate(
+        robot_of(ref), terrain=ref.terrain, profile=profile, seed=seed, nthread=1,
+        actuator=actuator, contact=contact_config(contact),
+    )  # fmt: skip
     return index, label, seed, result.reward, result.wall_time
 
 
@@ -305,7 +285,7 @@ def main() -> None:
     seeds = [int(s) for s in args.seeds.split(",")]
     contacts = args.contact or ["default"]
     for spec in contacts:
-        contact_settings(spec)  # reject a bad SPEC before any run
+        contact_config(spec)  # reject a bad SPEC before any run
     actuators = [
         a.strip() if spec == "default" else f"{a.strip()}|{spec}"
         for a in args.actuator.split(",")

@@ -16,6 +16,7 @@ import click
 from rgdsl.cli.options import (
     WORKERS,
     actuator_option,
+    contact_option,
     profile_option,
     seed_option,
     sets_option,
@@ -46,6 +47,7 @@ from rgdsl.diag import ConfigError
 )
 @sets_option
 @actuator_option
+@contact_option
 @click.option(
     "-o",
     "--output",
@@ -70,6 +72,7 @@ def eval_cmd(
     profile: str,
     sets: tuple[str, ...],
     actuator: str,
+    contact: str,
     output: Path | None,
     video: Path | None,
 ) -> None:
@@ -128,6 +131,7 @@ def eval_cmd(
             progress=progress,
             label=label,
             actuator=actuator,
+            contact=contact,
         )
     if result.valid:
         click.echo(f"reward      {result.reward:.4f}  (valid)")

@@ -17,6 +17,7 @@ import click
 from rgdsl.cli.options import WORKERS, sets_option, threads_option
 
 from rgdsl.mjcf.actuators import ACTUATOR_MODELS
+from rgdsl.mjcf.contact import CONTACT_MODELS
 
 __all__ = ["eval_store"]
 
@@ -51,6 +52,12 @@ def _profiles() -> list[str]:
     default=None,
     help="Joint motors (default: the store's).",
 )
+@click.option(
+    "--contact",
+    type=click.Choice(list(CONTACT_MODELS)),
+    default=None,
+    help="Contact model (default: the store's).",
+)
 @click.option("--executor", default="process", show_default=True, help="process, ray, ...")
 @threads_option(
     "MuJoCo threads per evaluation (default: cores // -j).", limit=click.IntRange(min=1)
@@ -69,6 +76,7 @@ def eval_store(
     profile: str | None,
     sets: tuple[str, ...],
     actuator: str | None,
+    contact: str | None,
     executor: str,
     threads: int | None,
     retries: int,
@@ -89,6 +97,7 @@ def eval_store(
                 profile=profile,
                 overrides=parse_assignments(sets, "--set") if sets else None,
                 actuator=actuator,
+                contact=contact,
                 jobs=jobs,
                 executor=executor,
                 threads=threads,

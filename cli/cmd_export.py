@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import click
+from rgdsl.cli.options import contact_option
 
 
 def _write_provenance(path: Path, robot: Any, graph: Any) -> None:
@@ -50,6 +51,7 @@ def _write_provenance(path: Path, robot: Any, graph: Any) -> None:
     help="Start-pose bounding box: the original's loose capsule AABB, or exact extents.",
 )
 @click.option("--allow-invalid", is_flag=True, help="Export even if the design self-collides.")
+@contact_option
 @click.option(
     "--provenance",
     type=click.Path(dir_okay=False, path_type=Path),
@@ -63,6 +65,7 @@ def export(
     robot_only: bool,
     placement: str,
     allow_invalid: bool,
+    contact: str,
     provenance: Path | None,
 ) -> None:
     """Export DESIGN (a design .json from `rgc derive`) as MuJoCo MJCF."""
@@ -70,6 +73,7 @@ def export(
 
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.compile import check_design
+    from rgdsl.mjcf.contact import ContactConfig
     from rgdsl.mjcf.emit import to_xml_string
     from rgdsl.robot.load import robot_and_graph
     from rgdsl.terrain import load_terrain
@@ -84,7 +88,12 @@ def export(
         invalid = check_design(robot, graph=graph)
         if invalid is not None:
             raise invalid
-    xml = to_xml_string(robot, terrain, placement=placement)  # type: ignore[arg-type]
+    xml = to_xml_string(
+        robot,
+        terrain,
+        contact=ContactConfig.of(contact),
+        placement=placement,  # type: ignore[arg-type]
+    )
     if provenance is not None:
         _write_provenance(provenance, robot, graph)
     if output is None:

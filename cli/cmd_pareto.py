@@ -26,6 +26,7 @@ from rgdsl.cli.options import (
     STEPS,
     WORKERS,
     actuator_option,
+    contact_option,
     execution_options,
     profile_option,
     seed_option,
@@ -71,6 +72,7 @@ def _is_store(arg: str) -> bool:
 @profile_option("MPPI profile of every evaluation.")
 @sets_option
 @actuator_option
+@contact_option
 @click.option("--depth", type=STEPS, default=40, show_default=True, help="At most this many rules.")
 @click.option(
     "--store",

@@ -107,7 +107,7 @@ def _check_video_size(seconds: float, fps: int, width: int, height: int) -> None
     type=click.Path(exists=True, dir_okay=False, path_type=Path),
     default=None,
     help="An evaluation result (`rgc eval -o FILE`) whose controls are replayed, on the "
-    "actuator model it was evaluated with.",
+    "actuator and contact models it was evaluated with.",
 )
 @click.option(
     "--seconds",
@@ -154,6 +154,7 @@ def render(
     from rgdsl.exec.mujoco_log import silence_mujoco_warnings
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import compile_model
+    from rgdsl.mjcf.contact import ContactConfig
     from rgdsl.mjcf.render import (
         TIMELAPSE_AZIMUTH,
         TIMELAPSE_ELEVATION,
@@ -174,11 +175,14 @@ def render(
 
     terrain_name = _terrain(terrain_name, result)
     actuator = ActuatorConfig.of((result.actuator if result is not None else None) or None)
+    contact = ContactConfig.of((result.contact if result is not None else None) or None)
     robot, graph = robot_and_graph(design)
     invalid = check_design(robot, config=actuator, graph=graph)
     if invalid is not None and not allow_invalid:
         raise invalid
-    model = compile_model(robot, load_terrain(terrain_name), config=actuator, validate=False)
+    model = compile_model(
+        robot, load_terrain(terrain_name), config=actuator, contact=contact, validate=False
+    )
     if invalid is not None:
         highlight_links(model, sorted({i for pair in invalid.pairs for i in pair}))
         shown = ", ".join(

@@ -19,6 +19,7 @@ from rgdsl.cli.options import (
     STEPS,
     WORKERS,
     actuator_option,
+    contact_option,
     execution_options,
     profile_option,
     seed_option,
@@ -75,6 +76,7 @@ DEFAULT_ALGOS = ("ghs", "mcts", "random")
 @profile_option("MPPI profile of every evaluation.")
 @sets_option
 @actuator_option
+@contact_option
 @click.option(
     "--option",
     "options",

@@ -14,6 +14,7 @@ import click
 
 from rgdsl.lang.lower import MAX_STEPS_LIMIT
 from rgdsl.mjcf.actuators import ACTUATOR_MODELS
+from rgdsl.mjcf.contact import CONTACT_MODELS
 
 __all__ = [
     "MAX_SEED",
@@ -23,6 +24,7 @@ __all__ = [
     "WORKERS",
     "actuator_option",
     "compose",
+    "contact_option",
     "execution_options",
     "profile_option",
     "seed_option",
@@ -59,6 +61,19 @@ actuator_option = click.option(
     help="Joint motors: bullet (the original's motor law), servo (fixed-gain servo), "
     "constraint or clutch (the law as a constraint solved with the contacts; "
     "docs/fidelity.md).",
+)
+
+
+#: ``--contact``: the contact model of an evaluation (part of a result and of a search store's
+#: identity), declared once for ``rgc eval``, ``rgc search`` and ``rgc export``.
+contact_option = click.option(
+    "--contact",
+    type=click.Choice(list(CONTACT_MODELS)),
+    default="mujoco",
+    show_default=True,
+    help="Contacts: mujoco (MuJoCo's soft contacts, pyramidal cone), elliptic (Coulomb circle "
+    "+ noslip: closer to Bullet on ice, 1.5-10x dearer), hard or hard-noslip (Bullet's "
+    "contact law; docs/fidelity.md).",
 )
 
 

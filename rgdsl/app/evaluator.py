@@ -35,6 +35,9 @@ class SimEvaluator:
     nthread: int | None = None
     #: actuator model (``rgdsl.mjcf.ActuatorConfig.model``); part of the store's identity
     actuator: str = "bullet"
+    #: contact model (a name in ``rgdsl.mjcf.CONTACT_MODELS``, or a ``ContactConfig`` field
+    #: mapping); part of the store's identity
+    contact: str | dict[str, Any] = "mujoco"
     #: screen every design cheaply, confirm promising ones at ``profile`` (None: no screening)
     screening: Screening | None = None
     #: the best screening score of the search so far (:meth:`against`; not in the identity)
@@ -68,6 +71,7 @@ class SimEvaluator:
             seed=seed,
             nthread=self.nthread,
             actuator=self.actuator,
+            contact=self.contact,
             stop=stop,
         )
 
@@ -107,8 +111,8 @@ class SimEvaluator:
     def identity(self) -> dict[str, Any]:
         """What must match for stored results to be reused (threads do not change results)."""
         from rgdsl.exec.evaluate import resolve_config
-        from rgdsl.mjcf import constants
         from rgdsl.mjcf.actuators import ActuatorConfig
+        from rgdsl.mjcf.contact import ContactConfig
         from rgdsl.terrain import load_terrain
 
         terrain = load_terrain(self.terrain)
@@ -122,7 +126,7 @@ class SimEvaluator:
             "terrain_hash": terrain_hash(self.terrain),
             "mppi": config,
             "actuator": ActuatorConfig.of(self.actuator).to_dict(),
-            "contact": constants.contact_identity(),
+            "contact": ContactConfig.of(self.contact).identity(),
             # absent without screening, so every store made before it keeps its identity
             **({} if self.screening is None else {"screening": self.screening.to_dict()}),
         }

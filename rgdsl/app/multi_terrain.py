@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, wait
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -46,6 +46,7 @@ def search_evaluator(
     nthread: int | None,
     actuator: str,
     screening: Any = None,
+    contact: str | dict[str, Any] = "mujoco",
 ) -> Any:
     """The evaluator of a search on ``terrain`` (``flat`` or ``flat,ridged,...``), screening
     its designs with ``screening`` (a :class:`~rgdsl.app.screening.Screening`, one terrain
@@ -70,6 +71,7 @@ def search_evaluator(
             dict(overrides),
             nthread=nthread,
             actuator=actuator,
+            contact=contact,
             screening=screening,
         )
         sim.check()
@@ -83,7 +85,9 @@ def search_evaluator(
     combination = Combination.parse(combine or "mean", terrains)
     parts = []
     for name in terrains:
-        sim = SimEvaluator(name, profile, dict(overrides), nthread=nthread, actuator=actuator)
+        sim = SimEvaluator(
+            name, profile, dict(overrides), nthread=nthread, actuator=actuator, contact=contact
+        )
         parts.append(TerrainEvaluator(name, sim.identity(), sim))
     return MultiTerrainEvaluator(tuple(parts), combination)
 
@@ -116,7 +120,7 @@ def as_recorded(evaluator: Any, meta: Any) -> tuple[Any, dict[str, Any]]:
 
 
 def _contact_as(identity: dict[str, Any], recorded: Any) -> dict[str, Any]:
-    from rgdsl.mjcf.constants import same_contact
+    from rgdsl.mjcf.contact import same_contact
 
     theirs = recorded.get("contact") if isinstance(recorded, dict) else None
     mine = identity.get("contact")
@@ -132,11 +136,13 @@ class StoreSettings:
     profile: str
     overrides: dict[str, Any]
     actuator: str
+    #: the recorded contact model (empty in stores made before it was recorded: the default)
+    contact: dict[str, Any] = field(default_factory=dict)
 
 
 def store_settings(meta: Any, where: str) -> StoreSettings:
-    """Profile, overrides and actuator model of ``meta``'s first terrain evaluator;
-    ConfigError when the store does not record them (imported logs)."""
+    """Profile, overrides, actuator and contact models of ``meta``'s first terrain
+    evaluator; ConfigError when the store does not record them (imported logs)."""
     _, identity = meta.terrain_evaluators()[0]
     profile = identity.get("profile")
     overrides = identity.get("overrides", {})
@@ -147,7 +153,8 @@ def store_settings(meta: Any, where: str) -> StoreSettings:
             f"{where}: the store does not record the evaluator settings its results were made "
             f"with (it holds imported logs?); give them: --profile P (and --set, --actuator)."
         )
-    return StoreSettings(profile, overrides, model)
+    contact = identity.get("contact")
+    return StoreSettings(profile, overrides, model, dict(contact or {}))
 
 
 @dataclass(frozen=True)
@@ -177,6 +184,7 @@ def extend_store(
     profile: str | None = None,
     overrides: Mapping[str, Any] | None = None,
     actuator: str | None = None,
+    contact: str | dict[str, Any] | None = None,
     jobs: int = 1,
     executor: str = "process",
     threads: int | None = None,
@@ -198,15 +206,24 @@ def extend_store(
     nthread = threads_per_evaluation(executor, jobs, threads)
     with Store.open(store_path, write=True) as store:
         meta = store.meta
-        if profile is None or overrides is None or actuator is None:
+        if profile is None or overrides is None or actuator is None or contact is None:
             own = store_settings(meta, where)
             profile = own.profile if profile is None else profile
             overrides = own.overrides if overrides is None else overrides
             actuator = own.actuator if actuator is None else actuator
+            contact = own.contact if contact is None else contact
         evaluators = []
+        known = {label: identity for label, _, identity in store.evaluators()}
         for name in terrains:
-            sim = SimEvaluator(name, profile, dict(overrides), nthread=nthread, actuator=actuator)
-            key = store.register_evaluator(name, sim.identity())
+            sim = SimEvaluator(
+                name,
+                profile,
+                dict(overrides),
+                nthread=nthread,
+                actuator=actuator,
+                contact=contact or "mujoco",
+            )
+            key = store.register_evaluator(name, _contact_as(sim.identity(), known.get(name)))
             evaluators.append((name, key, sim))
         first: dict[str, Any] = {}
         for rec in store.iter_evaluations():

@@ -24,7 +24,7 @@ def forward_speed_of(design: Any, terrain: Any, result: Any) -> float:
     from rgdsl.exec.evaluate import build_model
     from rgdsl.exec.speed import forward_speed
 
-    model = build_model(design, terrain, actuator=result.actuator)
+    model = build_model(design, terrain, actuator=result.actuator, contact=result.contact)
     return forward_speed(model, result.controls, result.control_interval)
 
 
@@ -36,7 +36,7 @@ def write_video_of(design: Any, terrain: Any, result: Any, path: Path) -> None:
 
     if not len(result.controls):
         raise ConfigError(f"no video: the design was not simulated ({result.reason}).")
-    model = build_model(design, terrain, actuator=result.actuator)
+    model = build_model(design, terrain, actuator=result.actuator, contact=result.contact)
     config = RenderConfig()
     seconds = len(result.controls) * result.control_interval * result.timestep
     frames = render_rollout(

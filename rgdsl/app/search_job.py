@@ -76,6 +76,8 @@ class SearchRequest:
     profile: str = "paper"
     overrides: Mapping[str, Any] = field(default_factory=dict)
     actuator: str = "bullet"
+    #: contact model: a name in ``rgdsl.mjcf.CONTACT_MODELS`` (part of the store's identity)
+    contact: str = "mujoco"
     options: Mapping[str, Any] = field(default_factory=dict)
     depth: int = 40
     store_path: Path | None = None
@@ -189,6 +191,7 @@ def prepare_search(request: SearchRequest) -> SearchJob:
         nthread=nthread,
         actuator=r.actuator,
         screening=r.screening,
+        contact=r.contact,
     )
     stored = _stored_meta(r.store_path)
     evaluator, identity = (

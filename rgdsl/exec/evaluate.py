@@ -81,6 +81,9 @@ class EvalResult:
     actuator : dict
         The actuator model the robot was built with (``ActuatorConfig.to_dict()``); results
         of different actuator models are different measurements.
+    contact : dict
+        The contact model it was simulated with (``ContactConfig.identity()``; empty in
+        results made before it was recorded, which used the default).
     stopped_at : int or None
         The control step after which an early-stop rule ended the episode (``reward`` is then
         the mean over those steps only, a screening score); None for a whole episode.
@@ -104,6 +107,7 @@ class EvalResult:
     diverged_samples: int = 0
     actuator: dict[str, Any] = field(default_factory=dict)
     stopped_at: int | None = None
+    contact: dict[str, Any] = field(default_factory=dict)
 
     @property
     def steps_per_second(self) -> float:
@@ -193,6 +197,7 @@ _RESULT_TYPES: dict[str, tuple[tuple[type, ...], str]] = {
     "diverged_samples": ((int,), "an integer"),
     "actuator": ((dict,), "an object"),
     "stopped_at": ((int, type(None)), "an integer or null"),
+    "contact": ((dict,), "an object"),
 }
 
 
@@ -257,19 +262,28 @@ def _horizon_hint(terrain: Any) -> int | None:
 
 
 def build_model(
-    design: nx.MultiDiGraph | Robot, terrain: Any = "flat", *, actuator: Any = None
+    design: nx.MultiDiGraph | Robot,
+    terrain: Any = "flat",
+    *,
+    actuator: Any = None,
+    contact: Any = None,
 ) -> mujoco.MjModel:
     """The compiled model ``evaluate`` simulates (no self-collision check): for replays.
 
-    ``actuator``: an ``ActuatorConfig``, a model name or a result's ``actuator`` dict.
+    ``actuator``: an ``ActuatorConfig``, a model name or a result's ``actuator`` dict;
+    ``contact``: a ``ContactConfig``, a contact model name or a result's ``contact`` dict.
     """
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import compile_model
+    from rgdsl.mjcf.contact import ContactConfig
 
     silence_mujoco_warnings()
     terrain_obj, _ = _terrain_of(terrain)
     config = ActuatorConfig.of(actuator or None)
-    return compile_model(load_robot(design), terrain_obj, config=config, validate=False)
+    contacts = ContactConfig.of(contact or None)
+    return compile_model(
+        load_robot(design), terrain_obj, config=config, contact=contacts, validate=False
+    )
 
 
 def resolve_config(
@@ -305,6 +319,7 @@ def evaluate(
     label: str | None = None,
     actuator: Any = None,
     stop: StopRule | None = None,
+    contact: Any = None,
 ) -> EvalResult:
     """Evaluate one complete design with the original's MPC procedure.
 
@@ -332,6 +347,9 @@ def evaluate(
     actuator : ActuatorConfig, str or dict, optional
         The actuator model (default: the original's motor law, ``ActuatorConfig()``);
         recorded as ``EvalResult.actuator``.
+    contact : ContactConfig, str or dict, optional
+        The contact model (default: MuJoCo's, ``ContactConfig()``; :mod:`rgdsl.mjcf.contact`);
+        recorded as ``EvalResult.contact``.
     stop : StopRule, optional
         End the episode early when its running reward falls below the rule's bar (a
         screening evaluation, :mod:`rgdsl.control.early_stop`); the controller must accept a
@@ -353,6 +371,7 @@ def evaluate(
     from rgdsl.control.rollout import initial_state
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import check_design, compile_model
+    from rgdsl.mjcf.contact import ContactConfig
     from rgdsl.robot import build_robot
     from rgdsl.robot.model import Robot
 
@@ -365,6 +384,7 @@ def evaluate(
     )
     config = dataclasses.replace(config, nthread=config.resolved_nthread())
     actuators = ActuatorConfig.of(actuator)
+    contacts = ContactConfig.of(contact or None)
     common = {
         "terrain": terrain_name,
         "profile": profile,
@@ -375,6 +395,7 @@ def evaluate(
         "timestep": config.dt,
         "design": label,
         "actuator": actuators.to_dict(),
+        "contact": contacts.identity(),
     }
     design = complete_design(design)  # a partial design is the caller's mistake: an error
     try:  # the robot alone: whatever fails here is this design's own doing
@@ -388,7 +409,7 @@ def evaluate(
         wall = time.perf_counter() - start
         return EvalResult(reward=None, valid=False, reason=reason, wall_time=wall, **common)
     # whatever fails here fails for the terrain's sake
-    model = compile_model(robot, terrain_obj, config=actuators, validate=False)
+    model = compile_model(robot, terrain_obj, config=actuators, contact=contacts, validate=False)
     build = time.perf_counter() - start
     early = {} if stop is None else {"stop": stop}  # a plug-in controller may not take it
     outcome: ControlResult = ctrl.optimise(

@@ -15,11 +15,14 @@ from rgdsl.mjcf.compile import (
     compile_model,
     compile_spec,
 )
+from rgdsl.mjcf.contact import CONTACT_MODELS, ContactConfig
 from rgdsl.mjcf.emit import link_poses, to_spec, to_xml_string
 from rgdsl.mjcf.names import LinkOrigin, provenance, rigid_groups
 
 __all__ = [
+    "CONTACT_MODELS",
     "ActuatorConfig",
+    "ContactConfig",
     "InvalidDesign",
     "LinkOrigin",
     "check_design",

@@ -15,6 +15,7 @@ from rgdsl.diag import MjcfCompileError
 from rgdsl.mjcf import names
 from rgdsl.mjcf.actuators import ActuatorConfig
 from rgdsl.mjcf.constants import SELF_PENETRATION_TOLERANCE
+from rgdsl.mjcf.contact import ContactConfig
 from rgdsl.mjcf.emit import Placement, emit
 from rgdsl.mjcf.placement import refusal
 from rgdsl.robot.model import Robot
@@ -157,6 +158,7 @@ def compile_model(
     terrain: Terrain | None = None,
     *,
     config: ActuatorConfig = ActuatorConfig(),
+    contact: ContactConfig = ContactConfig(),
     placement: Placement = "bullet",
     validate: bool = True,
 ) -> mujoco.MjModel:
@@ -165,7 +167,7 @@ def compile_model(
     Raises :class:`InvalidDesign` when ``validate`` and the robot self-collides, and
     :class:`MjcfCompileError` when MuJoCo refuses the model.
     """
-    spec, model, data = emit(robot, terrain, config=config, placement=placement)
+    spec, model, data = emit(robot, terrain, config=config, contact=contact, placement=placement)
     if validate:
         _collide(robot, model, data)
         invalid = _invalid(robot, self_contacts(model, data))

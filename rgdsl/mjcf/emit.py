@@ -12,9 +12,10 @@ The mapping from the original's Bullet robot (docs/compatibility.md §2.3, §3, 
   then y-up → z-up), front (max x of the loose AABB) at x = 0, lowest point at z = 0.
 - **Mass.** length × density per link, Bullet's box-approximated capsule inertia, summed per
   body about its centre of mass (``explicitinertial``).
-- **Contacts.** condim 3, MuJoCo's pyramidal cone and soft contacts (the elliptic cone with
-  noslip sweeps, and Bullet's hard contact law, are closer to Bullet but were measured to
-  cost more per step or to move no reward; :mod:`rgdsl.mjcf.constants`), no restitution.
+- **Contacts.** condim 3; the friction cone and softness of every geom and pair are the
+  :class:`~rgdsl.mjcf.contact.ContactConfig`'s (default MuJoCo's pyramidal cone and soft
+  contacts; the elliptic cone with noslip sweeps and Bullet's hard contact law are closer to
+  Bullet and cost more per step: :mod:`rgdsl.mjcf.contact`), no restitution.
   Robot–terrain friction is the original's *product*
   ``terrain.friction × link.friction``: terrain geoms get that value and contact priority 1,
   so MuJoCo uses it instead of its default max. Self-collision follows MuJoCo's parent filter,
@@ -30,7 +31,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Literal
 
 from rgdsl.diag import MjcfCompileError
-from rgdsl.mjcf import constants, names
+from rgdsl.mjcf import names
 from rgdsl.mjcf.actuators import ActuatorConfig, bullet_gains, constraint_motor, servo_gains
 from rgdsl.mjcf.constants import (
     CONDIM,
@@ -40,6 +41,7 @@ from rgdsl.mjcf.constants import (
     TORSIONAL_FRICTION,
     contact_friction,
 )
+from rgdsl.mjcf.contact import ContactConfig
 from rgdsl.mjcf.frames import ROOT_QUAT, quat_conj, quat_rotate, transform_compose
 from rgdsl.mjcf.inertia import composite_inertia
 from rgdsl.robot.model import Link, Robot
@@ -71,15 +73,17 @@ def to_spec(
     terrain: Terrain | None = None,
     *,
     config: ActuatorConfig = ActuatorConfig(),
+    contact: ContactConfig = ContactConfig(),
     placement: Placement = "bullet",
 ) -> mujoco.MjSpec:
     """The MjSpec of ``robot`` at its start pose, on ``terrain`` when given.
 
-    ``placement`` picks the bounding box used to put the robot's front at x = 0 and its lowest
-    point at z = 0: ``"bullet"`` (the original's loose rotated-box AABB of each capsule) or
-    ``"tight"`` (the exact capsule extents).
+    ``contact`` is the friction cone and contact softness of every geom and pair
+    (:mod:`rgdsl.mjcf.contact`). ``placement`` picks the bounding box used to put the robot's
+    front at x = 0 and its lowest point at z = 0: ``"bullet"`` (the original's loose
+    rotated-box AABB of each capsule) or ``"tight"`` (the exact capsule extents).
     """
-    return emit(robot, terrain, config=config, placement=placement)[0]
+    return emit(robot, terrain, config=config, contact=contact, placement=placement)[0]
 
 
 def emit(
@@ -87,6 +91,7 @@ def emit(
     terrain: Terrain | None = None,
     *,
     config: ActuatorConfig = ActuatorConfig(),
+    contact: ContactConfig = ContactConfig(),
     placement: Placement = "bullet",
 ) -> tuple[mujoco.MjSpec, mujoco.MjModel, mujoco.MjData]:
     """:func:`to_spec`, plus the robot-only model and data (root at the origin, after
@@ -104,6 +109,7 @@ def emit(
         _add_constraint_motors(spec, robot, model, config)
     if terrain is not None:
         _add_terrain(spec, robot, terrain)
+    contact.apply(spec)  # every geom and pair, the robot's and the terrain's
     return spec, model, data
 
 
@@ -112,10 +118,11 @@ def to_xml_string(
     terrain: Terrain | None = None,
     *,
     config: ActuatorConfig = ActuatorConfig(),
+    contact: ContactConfig = ContactConfig(),
     placement: Placement = "bullet",
 ) -> str:
     """MJCF text of :func:`to_spec`'s model (loads in MuJoCo and dm_control alike)."""
-    return to_spec(robot, terrain, config=config, placement=placement).to_xml()
+    return to_spec(robot, terrain, config=config, contact=contact, placement=placement).to_xml()
 
 
 def link_poses(
@@ -189,10 +196,6 @@ def _new_spec() -> mujoco.MjSpec:
     spec.option.timestep = TIMESTEP
     spec.option.gravity = GRAVITY
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    # The contact model is read from the module at build time, one place for all of it.
-    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{constants.CONE.upper()}")
-    spec.option.noslip_iterations = constants.NOSLIP_ITERATIONS
-    spec.option.impratio = constants.IMPRATIO
     spec.visual.headlight.ambient = (0.35, 0.35, 0.35)
     spec.visual.headlight.diffuse = (0.5, 0.5, 0.5)
     spec.worldbody.add_light(
@@ -267,8 +270,6 @@ def _add_geom(body: mujoco.MjsBody, link: Link, pos: Vec3, quat: Quat) -> None:
     )
     geom.friction = (link.friction, TORSIONAL_FRICTION, ROLLING_FRICTION)
     geom.condim = CONDIM
-    geom.solref = constants.CONTACT_SOLREF
-    geom.solimp = constants.CONTACT_SOLIMP
     geom.contype = ROBOT_CONTYPE
     geom.conaffinity = ROBOT_CONAFFINITY
 
@@ -384,11 +385,9 @@ def _add_terrain(spec: mujoco.MjSpec, robot: Robot, terrain: Terrain) -> None:
     for link in robot.links:
         for box in terrain.boxes:
             mu = contact_friction(terrain.friction, link.friction)
-            pair = spec.add_pair(
+            spec.add_pair(
                 geomname1=names.geom_name(link.index),
                 geomname2=names.terrain_geom_name(box.name),
                 condim=CONDIM,
                 friction=(mu, mu, TORSIONAL_FRICTION, ROLLING_FRICTION, ROLLING_FRICTION),
             )
-            pair.solref = constants.CONTACT_SOLREF
-            pair.solimp = constants.CONTACT_SOLIMP

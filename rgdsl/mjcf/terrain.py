@@ -1,15 +1,14 @@
 """Terrain → MuJoCo geometry: a compiled terrain's boxes as static geoms of a model.
 
 The terrain stage (:mod:`rgdsl.terrain`) only places boxes; how they touch a robot is a
-simulation matter and lives here, with the other contact settings
-(:mod:`rgdsl.mjcf.constants`).
+simulation matter and lives here (friction and condim; the cone and softness are the
+evaluation's :class:`~rgdsl.mjcf.contact.ContactConfig`, applied to the finished model).
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from rgdsl.mjcf import constants
 from rgdsl.mjcf.constants import CONDIM, ROLLING_FRICTION, TORSIONAL_FRICTION, contact_friction
 from rgdsl.mjcf.names import terrain_geom_name
 from rgdsl.terrain.model import Terrain
@@ -57,8 +56,6 @@ def add_terrain(
         )
         geom.friction = (mu, TORSIONAL_FRICTION, ROLLING_FRICTION)
         geom.condim = CONDIM
-        geom.solref = constants.CONTACT_SOLREF
-        geom.solimp = constants.CONTACT_SOLIMP
         geom.priority = 1
         geom.contype = TERRAIN_CONTYPE if collide else 0
         geom.conaffinity = TERRAIN_CONAFFINITY if collide else 0

@@ -41,6 +41,7 @@ class ReplaySetting:
     profile: str
     overrides: dict[str, Any] = field(default_factory=dict)
     actuator: dict[str, Any] = field(default_factory=dict)
+    contact: dict[str, Any] = field(default_factory=dict)
 
 
 def replay_settings(evaluators: Iterable[tuple[str, str, dict[str, Any]]]) -> list[ReplaySetting]:
@@ -58,6 +59,7 @@ def replay_settings(evaluators: Iterable[tuple[str, str, dict[str, Any]]]) -> li
                     profile=identity["profile"],
                     overrides=dict(identity.get("overrides") or {}),
                     actuator=dict(identity.get("actuator") or {}),
+                    contact=dict(identity.get("contact") or {}),
                 )
             )
     return out
@@ -70,17 +72,19 @@ def png_bytes(image: np.ndarray) -> bytes:
     return bytes(iio.imwrite("<bytes>", image, extension=".png"))
 
 
-def _model(graph: Any, terrain: str, actuator: dict[str, Any]) -> Any:
+def _model(graph: Any, setting: ReplaySetting) -> Any:
     from rgdsl.exec import build_model
 
-    return build_model(graph, terrain, actuator=actuator or None)
+    return build_model(
+        graph, setting.terrain, actuator=setting.actuator or None, contact=setting.contact or None
+    )
 
 
 def render_design(graph: Any, setting: ReplaySetting, size: tuple[int, int]) -> bytes:
     """A still of the design's start pose on the setting's terrain, as PNG bytes."""
     from rgdsl.mjcf.render import RenderConfig, render_still
 
-    model = _model(graph, setting.terrain, setting.actuator)
+    model = _model(graph, setting)
     return png_bytes(render_still(model, RenderConfig(width=size[0], height=size[1])))
 
 
@@ -138,13 +142,14 @@ def record_gait(
             overrides=setting.overrides,
             seed=seed,
             actuator=setting.actuator or None,
+            contact=setting.contact or None,
         )
     except RgError as err:
         return Gait(setting.terrain, seed, stored, None, None, f"could not re-evaluate: {err}")
     if not result.valid or len(result.controls) == 0:
         why = result.reason or "invalid"
         return Gait(setting.terrain, seed, stored, None, None, f"invalid when re-evaluated: {why}")
-    model = _model(graph, setting.terrain, setting.actuator)
+    model = _model(graph, setting)
     config = RenderConfig(
         width=size.timelapse[0],
         height=size.timelapse[1],
