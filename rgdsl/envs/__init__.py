@@ -16,6 +16,7 @@ from rgdsl.robot.load import load_robot  # the one robot loader, re-exported for
 
 if TYPE_CHECKING:
     from rgdsl.mjcf.actuators import ActuatorConfig
+    from rgdsl.mjcf.contact import ContactConfig
     from rgdsl.terrain.model import Terrain
 
 __all__ = ["RobotEnv", "forward_reward", "load_robot", "make_env"]
@@ -30,8 +31,10 @@ def make_env(
     episode_steps: int = 128,
     config: ActuatorConfig | None = None,
     init_noise: float = 0.0,
+    contact: ContactConfig | str | None = None,
 ) -> RobotEnv:
-    """A dm_env environment: the robot at its start pose on ``terrain``.
+    """A dm_env environment: the robot at its start pose on ``terrain``, with the actuator
+    model ``config`` and the contact model ``contact`` (default MuJoCo's, as evaluations).
 
     Raises :class:`~rgdsl.mjcf.compile.InvalidDesign` when the design self-collides at its
     start pose (the original never simulates such designs).
@@ -40,6 +43,7 @@ def make_env(
 
     from rgdsl.mjcf.actuators import ActuatorConfig
     from rgdsl.mjcf.compile import check_design
+    from rgdsl.mjcf.contact import ContactConfig
     from rgdsl.mjcf.emit import to_xml_string
     from rgdsl.terrain import Terrain, load_terrain
 
@@ -49,7 +53,8 @@ def make_env(
     if invalid is not None:
         raise invalid
     ground = terrain if isinstance(terrain, Terrain) else load_terrain(terrain)
-    physics = dm_mujoco.Physics.from_xml_string(to_xml_string(robot, ground, config=config))
+    xml = to_xml_string(robot, ground, config=config, contact=ContactConfig.of(contact))
+    physics = dm_mujoco.Physics.from_xml_string(xml)
     return RobotEnv(
         physics,
         seed=seed,

@@ -80,3 +80,13 @@ def test_an_environment_can_be_made_from_a_design_file(
     env = make_env(frozen_lake_design, "frozen_lake", episode_steps=1)
     assert env.action_spec().shape == (frozen_lake_robot.dof,)
     assert env.step(np.zeros(frozen_lake_robot.dof)).first()
+
+
+def test_an_environment_takes_the_contact_model_of_an_evaluation() -> None:
+    import mujoco
+
+    physics = make_env(robots.quadruped(), contact="elliptic").physics
+    assert physics.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert physics.model.opt.noslip_iterations == 10
+    default = make_env(robots.quadruped()).physics
+    assert default.model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
