@@ -8,6 +8,10 @@ prints:
 
 - ``design ms/cand``: design-phase time per candidate (a phase's time over its walks), the
   run's mean and its last quarter's (the greedy phase; issue 14's goal: ≤ 20 ms both);
+- ``late graphs/cand`` and ``late network ms/cand``: in the last quarter, the next states
+  the value network scores per candidate and the network's time on them (the floor under the
+  design phase: the original scores every next state of every greedy step, so only a cheaper
+  network or fewer next states lowers it);
 - ``learn s/iter``: the learning phase (``opt_iter`` Adam steps) per iteration (goal ≤ 0.5 s);
 
 all in CPU seconds of this process (torch runs one thread), which a busy shared machine
@@ -107,10 +111,29 @@ def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
         search._pool_input = lambda key, rules: search._feature(key, None, rules)
         search._keep_pool_input = lambda key, inputs: inputs
     design, learn, losses, errors, rewards, keys = [], [], [], [], [], []
-    for _ in range(iterations):
+    scored = {"graphs": 0, "seconds": 0.0, "on": False}  # the design phase's network work
+    value = search.model.value
+
+    def counted(x: Any, adj: Any, mask: Any = None) -> Any:
+        if not scored["on"]:
+            return value(x, adj, mask)
+        start = time.process_time()
+        try:
+            return value(x, adj, mask)
+        finally:
+            scored["graphs"] += int(x.shape[0])
+            scored["seconds"] += time.process_time() - start
+
+    search.model.value = counted
+    late_from, late_candidates = 3 * iterations // 4, 0
+    for i in range(iterations):
+        scored["on"] = i >= late_from
         start = time.process_time()
         proposal = search.propose()
         mid = time.process_time()
+        scored["on"] = False
+        if i >= late_from:
+            late_candidates += proposal.info["candidates"]
         reward = synthetic_reward(space, proposal.state)
         learned = time.process_time()
         record = search.observe(proposal, Outcome(reward))
@@ -121,10 +144,12 @@ def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
         errors.append(record.prediction_error)
         rewards.append(reward)
         keys.append(proposal.state.key)
-    late = design[3 * iterations // 4 :]
+    late = design[late_from:]
     return {
         "design": float(np.mean(design)),
         "design_late": float(np.mean(late)),
+        "graphs_late": scored["graphs"] / max(late_candidates, 1),
+        "network_late": scored["seconds"] / max(late_candidates, 1),
         "learn": float(np.mean(learn)),
         "loss": float(np.mean(losses)),
         "error": float(np.mean(errors)),
@@ -162,7 +187,10 @@ def main(argv: list[str] | None = None) -> int:
         f"(ε schedule over the run), seeds {args.seeds}; load average "
         f"{load[0]:.1f} {load[1]:.1f} {load[2]:.1f} on {os.cpu_count()} CPUs"
     )
-    head = f"{'variant':<9}{'design ms/cand':>16}{'late ms/cand':>14}{'learn s/iter':>14}"
+    head = (
+        f"{'variant':<9}{'design ms/cand':>16}{'late ms/cand':>14}{'late graphs/cand':>18}"
+        f"{'late network ms/cand':>22}{'learn s/iter':>14}"
+    )
     print(head)
     print("-" * len(head))
     for variant in args.variants:
@@ -170,8 +198,16 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"{variant:<9}{1000 * np.mean([r['design'] for r in rs]):>16.1f}"
             f"{1000 * np.mean([r['design_late'] for r in rs]):>14.1f}"
+            f"{np.mean([r['graphs_late'] for r in rs]):>18.0f}"
+            f"{1000 * np.mean([r['network_late'] for r in rs]):>22.1f}"
             f"{np.mean([r['learn'] for r in rs]):>14.3f}"
         )
+    print(
+        "late graphs/cand: next states the network scores per candidate in the last quarter\n"
+        "(every next state of every greedy step, as the original does); late network ms/cand:\n"
+        "the network's time on them, a floor under 'late ms/cand' that only a cheaper network\n"
+        "or fewer scored states lowers"
+    )
     for b in (v for v in args.variants if v != "float64" and "float64" in args.variants):
         a = "float64"
         print(f"\nlearning curve, {a} | {b}")
