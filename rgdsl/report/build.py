@@ -68,6 +68,22 @@ def _settings(run: RunContents, read: Callable[[dict[str, Any]], Any]) -> str:
     return ", ".join(values) or "not recorded"
 
 
+def _contact_name(identity: dict) -> str | None:
+    """The contact model's name (``rgdsl.mjcf.CONTACT_MODELS``) or its settings; ``None`` for
+    an identity without an evaluator (imported logs)."""
+    from rgdsl.diag import ConfigError
+    from rgdsl.mjcf.contact import ContactConfig
+
+    if not isinstance(identity.get("profile"), str):
+        return None
+    record = identity.get("contact") or {}
+    try:
+        config = ContactConfig.of(record)
+    except ConfigError:
+        return json.dumps(record, sort_keys=True)
+    return config.name or json.dumps(config.identity(), sort_keys=True)
+
+
 def _configuration(run: RunContents) -> Section:
     meta = run.meta
     wall = sum(r.wall_time for r in run.evaluations)
@@ -82,6 +98,7 @@ def _configuration(run: RunContents) -> Section:
         ("batch (-j)", meta.batch),
         ("evaluator profile", _settings(run, lambda i: i.get("profile"))),
         ("actuator", _settings(run, lambda i: (i.get("actuator") or {}).get("model"))),
+        ("contact", _settings(run, _contact_name)),
         ("combined score", meta.combine or "one terrain"),
         ("created", meta.created),
         ("rgdsl version", meta.rgdsl_version or "not recorded"),

@@ -69,6 +69,7 @@ def test_the_page_states_the_configuration_and_grammar_hash(random_store: Path) 
     for heading in ("Configuration", "Reward curve", "Per-terrain results", "Top designs"):
         assert f"<h2>{heading}</h2>" in page
     assert "<th>evaluator profile</th><td>tiny</td>" in page
+    assert "<th>contact</th><td>mujoco</td>" in page
 
 
 def test_the_top_designs_show_their_derivation_as_rule_names_in_order(random_store) -> None:
