@@ -140,6 +140,7 @@ def eval_cmd(
     else:
         click.echo(f"reward      invalid: {result.reason}")
     click.echo(f"terrain     {result.terrain}  profile {profile}  seed {seed}")
+    click.echo(f"physics     actuator {actuator}  contact {contact}")
     nthread = result.config.get("nthread")
     click.echo(f"sim steps   {result.sim_steps:,}  ({result.steps_per_second:,.0f} steps/s)")
     click.echo(f"wall time   {result.wall_time:.2f} s on {nthread} thread(s)")
