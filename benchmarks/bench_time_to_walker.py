@@ -17,6 +17,9 @@ Variants (``--variants``), each over ``--seeds``:
   steps when the running reward is below the bar, the default bar: at least 4.01 and at most
   0.2 below the best screening score so far) and confirms at the full profile only those
   that reach it;
+- ``ghs-screen-4.2``: ``ghs-screen`` with the bar's floor at 4.2 instead of 4.01 (the floor
+  ``benchmarks/bench_screen_floor.py`` found to keep every random-screen run's best design
+  while confirming far fewer designs that barely move);
 - ``random-screen``: random search with the same screening;
 - ``ghs``: GHS, every candidate evaluated at the full profile;
 - ``random``: random search, every candidate evaluated at the full profile.
@@ -72,10 +75,14 @@ class Variant:
     schedule: int | None = None
     #: whether the evaluator screens (--screen-profile, --stop-after; the default bar)
     screened: bool = False
+    #: the screen's floor where it is not the default (rgdsl.app.screening.DEFAULT_FLOOR)
+    floor: float | None = None
 
 
 VARIANTS: dict[str, Variant] = {
     "ghs-screen": Variant("ghs", schedule=150, screened=True),
+    # the floor benchmarks/bench_screen_floor.py found to keep random search's best designs
+    "ghs-screen-4.2": Variant("ghs", schedule=150, screened=True, floor=4.2),
     "random-screen": Variant("random", screened=True),
     "ghs": Variant("ghs", schedule=25),
     "random": Variant("random"),
@@ -97,6 +104,8 @@ def identity(name: str, seed: int, args: argparse.Namespace) -> dict[str, Any]:
         out["schedule"] = args.ghs_schedule or variant.schedule
     if variant.screened:
         out["screening"] = {"profile": args.screen_profile, "stop_after": args.stop_after}
+        if variant.floor is not None:
+            out["screening"]["floor"] = variant.floor
     return out
 
 
