@@ -125,6 +125,20 @@ def test_eval_store_adds_each_design_once_and_a_rerun_adds_nothing(rgc, tmp_path
     )
 
 
+def test_eval_store_simulates_with_the_stores_contact_model_unless_told(rgc, tmp_path) -> None:
+    from rgdsl.mjcf import CONTACT_MODELS, ContactConfig
+
+    path = tmp_path / "run.sqlite"
+    args = ("search", "standard", "-n", "3", *TINY, "--contact", "elliptic", "--store", path)
+    assert rgc(*args).exit_code == 0
+    assert rgc("eval-store", path, "--terrain", "ridged").exit_code == 0
+    assert rgc("eval-store", path, "--terrain", "wall", "--contact", "hard").exit_code == 0
+    with Store.open(path) as store:
+        contact = {label: ident["contact"] for label, _, ident in store.evaluators()}
+    assert ContactConfig.of(contact["ridged"]) == CONTACT_MODELS["elliptic"]
+    assert ContactConfig.of(contact["wall"]) == CONTACT_MODELS["hard"]
+
+
 def test_an_interrupted_eval_store_continues_where_it_stopped(rgc, tmp_path: Path) -> None:
     from rgdsl.app.multi_terrain import extend_store
 
