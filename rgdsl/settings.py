@@ -19,7 +19,7 @@ from typing import Any
 
 from rgdsl.diag import ConfigError
 
-__all__ = ["Bounds", "bounded", "check_bounds", "describe", "parse_value"]
+__all__ = ["Bounds", "bounded", "check_bounds", "describe", "from_fields", "parse_value"]
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -52,6 +52,25 @@ class Bounds:
         if self.high is not None:
             return f"at most {_num(self.high)}"
         return "a finite number"
+
+
+def from_fields(cls: Any, value: Any, what: str) -> Any:
+    """``cls(**value)`` for a mapping of a config dataclass's fields (as a result or a store
+    records it); ConfigError naming any unknown field and the known ones, so a record from a
+    newer or foreign writer is refused in words."""
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(value) - known, key=str)
+    if unknown:
+        raise ConfigError(
+            f"unknown {what} field(s) {', '.join(map(str, unknown))}; the fields are "
+            f"{', '.join(sorted(known))}."
+        )
+    try:
+        return cls(**dict(value))
+    except TypeError as err:
+        raise ConfigError(
+            f"cannot make the {what} configuration from {dict(value)!r}: {err}"
+        ) from None
 
 
 def _num(x: float) -> str:

@@ -156,14 +156,9 @@ class ActuatorConfig:
         if isinstance(value, str):
             return cls(model=value)  # type: ignore[arg-type]
         if isinstance(value, dict):
-            known = {f.name for f in dataclasses.fields(cls)}
-            unknown = sorted(set(value) - known)
-            if unknown:
-                raise ConfigError(
-                    f"unknown actuator field(s) {', '.join(unknown)}; the fields are "
-                    f"{', '.join(sorted(known))}."
-                )
-            return cls(**value)
+            from rgdsl.settings import from_fields
+
+            return from_fields(cls, value, "actuator")
         raise ConfigError(f"cannot make an actuator configuration from {value!r}.")
 
 

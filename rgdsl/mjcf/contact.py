@@ -28,7 +28,6 @@ different contact models are never reused for each other.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
@@ -151,17 +150,9 @@ class ContactConfig:
                 )
             return preset
         if isinstance(value, Mapping):
-            known = {f.name for f in dataclasses.fields(cls)}
-            unknown = sorted(set(value) - known, key=str)
-            if unknown:
-                raise ConfigError(
-                    f"unknown contact field(s) {', '.join(map(str, unknown))}; the fields are "
-                    f"{', '.join(sorted(known))}."
-                )
-            try:
-                return cls(**dict(value))
-            except TypeError as err:
-                raise ConfigError(f"cannot make a contact configuration: {err}") from None
+            from rgdsl.settings import from_fields
+
+            return from_fields(cls, value, "contact")
         raise ConfigError(f"cannot make a contact configuration from {value!r}.")
 
 
