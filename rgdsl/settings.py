@@ -14,12 +14,21 @@ import dataclasses
 import math
 import types
 import typing
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from rgdsl.diag import ConfigError
 
-__all__ = ["Bounds", "bounded", "check_bounds", "describe", "from_fields", "parse_value"]
+__all__ = [
+    "Bounds",
+    "bounded",
+    "check_bounds",
+    "config_of",
+    "describe",
+    "from_fields",
+    "parse_value",
+]
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -52,6 +61,21 @@ class Bounds:
         if self.high is not None:
             return f"at most {_num(self.high)}"
         return "a finite number"
+
+
+def config_of(cls: Any, value: object, what: str, named: Callable[[str], Any]) -> Any:
+    """A config dataclass from what a caller may hold: the config itself, a name (``named``
+    turns it into one), a mapping of fields (:func:`from_fields`) or ``None`` (the defaults);
+    ConfigError for anything else."""
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, str):
+        return named(value)
+    if isinstance(value, Mapping):
+        return from_fields(cls, value, what)
+    raise ConfigError(f"cannot make the {what} configuration from {value!r}.")
 
 
 def from_fields(cls: Any, value: Any, what: str) -> Any:

@@ -147,19 +147,9 @@ class ActuatorConfig:
         """A config from itself, a model name (one of :data:`ACTUATOR_MODELS`: that model's
         defaults), a mapping of fields (as results record it) or ``None`` (the
         default)."""
-        from rgdsl.diag import ConfigError
+        from rgdsl.settings import config_of
 
-        if value is None:
-            return cls()
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, str):
-            return cls(model=value)  # type: ignore[arg-type]
-        if isinstance(value, dict):
-            from rgdsl.settings import from_fields
-
-            return from_fields(cls, value, "actuator")
-        raise ConfigError(f"cannot make an actuator configuration from {value!r}.")
+        return config_of(cls, value, "actuator", lambda name: cls(model=name))  # type: ignore[arg-type]
 
 
 def servo_gains(link: Link, config: ActuatorConfig, timestep: float) -> tuple[float, float]:

@@ -135,25 +135,21 @@ class ContactConfig:
         """A config from itself, a preset name (:data:`CONTACT_MODELS`), a mapping of fields
         (as results and stores record it, MuJoCo's softness where left out) or ``None`` (the
         default)."""
-        from rgdsl.diag import ConfigError
+        from rgdsl.settings import config_of
 
-        if value is None:
-            return cls()
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, str):
-            preset = CONTACT_MODELS.get(value)
-            if preset is None:
-                raise ConfigError(
-                    f"unknown contact model {value!r}; the contact models are "
-                    f"{', '.join(CONTACT_MODELS)} (docs/fidelity.md compares them)."
-                )
-            return preset
-        if isinstance(value, Mapping):
-            from rgdsl.settings import from_fields
+        return config_of(cls, value, "contact", _preset)
 
-            return from_fields(cls, value, "contact")
-        raise ConfigError(f"cannot make a contact configuration from {value!r}.")
+
+def _preset(name: str) -> ContactConfig:
+    from rgdsl.diag import ConfigError
+
+    preset = CONTACT_MODELS.get(name)
+    if preset is None:
+        raise ConfigError(
+            f"unknown contact model {name!r}; the contact models are "
+            f"{', '.join(CONTACT_MODELS)} (docs/fidelity.md compares them)."
+        )
+    return preset
 
 
 #: the named contact models (the module docstring), default first
