@@ -17,6 +17,11 @@ prints:
 all in CPU seconds of this process (torch runs one thread), which a busy shared machine
 inflates less than wall time;
 
+``--next-states`` instead times deriving one next state (matching, rewriting, exact hash) as
+``GrammarSpace.step`` does it, the hash built from the parent's subtree strings, against the
+full ``canonical_hash`` of each new graph, interleaved in one process on the states a real
+run's last quarter expanded;
+
 and, for each seed, every variant beside ``float64``: the first iteration whose proposal
 differs, the mean training loss and prediction error of each, and the best reward each
 found, so a change of numerics is judged on its learning curve and not only on its speed.
@@ -158,6 +163,63 @@ def run(variant: str, seed: int, iterations: int) -> dict[str, Any]:
     }
 
 
+def next_state_cost(seed: int, iterations: int, rounds: int = 5) -> dict[str, float]:
+    """CPU µs to derive one next state (match, rewrite, exact hash) the way
+    ``GrammarSpace.step`` does (the hash from the parent's subtrees) and the way it did before
+    (``apply_rule`` + a full ``canonical_hash``), interleaved in one process with the
+    collector paused as in a design phase, on the states a real run's last quarter expanded."""
+    import gc
+
+    grammar = load_grammar("standard")
+    space = GrammarSpace(grammar)
+    search = GHSSearch(space, GHSConfig(num_iterations=iterations), seed=seed)
+    expanded: list[DesignState] = []
+    children = search._children
+
+    def recording(state: DesignState) -> list[DesignState]:
+        if search.iterations_done >= 3 * iterations // 4 and len(expanded) < 800:
+            expanded.append(state)
+        return children(state)
+
+    search._children = recording
+    for _ in range(iterations):
+        proposal = search.propose()
+        search.observe(proposal, Outcome(synthetic_reward(space, proposal.state)))
+    work = [(state, space.actions(state)) for state in expanded]
+    count = sum(len(actions) for _, actions in work)
+
+    def incremental() -> float:
+        fresh = GrammarSpace(grammar)
+        start = time.process_time()
+        for state, actions in work:
+            for a in actions:
+                fresh.step(state, a)
+        return time.process_time() - start
+
+    def full() -> float:
+        start = time.process_time()
+        for state, actions in work:
+            for a in actions:
+                rule = grammar.rules[a]
+                match = derive.first_applicable_match(rule, state.graph)
+                derive.canonical_hash(derive.apply_rule(state.graph, rule, match))
+        return time.process_time() - start
+
+    times: dict[str, list[float]] = {"full hash": [], "incremental hash": []}
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        for _ in range(rounds):
+            times["full hash"].append(full())
+            times["incremental hash"].append(incremental())
+    finally:
+        if was:
+            gc.enable()
+    out = {k: 1e6 * float(np.median(v)) / count for k, v in times.items()}
+    out["next states"] = float(count)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=60)
@@ -168,7 +230,23 @@ def main(argv: list[str] | None = None) -> int:
         default=["before", "float64", "float32"],
         choices=["before", "float64", "float32"],
     )
+    parser.add_argument(
+        "--next-states",
+        action="store_true",
+        help="only time deriving a next state, full against incremental hash (seed 0)",
+    )
     args = parser.parse_args(argv)
+    if args.next_states:
+        cost = next_state_cost(args.seeds[0], args.iterations)
+        print(
+            f"deriving a next state (match, rewrite, exact hash), CPU µs, median of 5 rounds "
+            f"over the {cost['next states']:.0f} next states of the states seed "
+            f"{args.seeds[0]}'s last quarter expanded:"
+        )
+        print(f"{'hash':<18}{'µs/next state':>14}")
+        for name in ("full hash", "incremental hash"):
+            print(f"{name:<18}{cost[name]:>14.1f}")
+        return 0
     results: dict[tuple[str, int], dict[str, Any]] = {}
     for seed in args.seeds:
         for variant in args.variants:
