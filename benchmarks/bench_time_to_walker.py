@@ -327,7 +327,13 @@ def print_tables(rows: list[dict[str, Any]], args: argparse.Namespace) -> None:
         print(f"({len(skipped)} unfinished run(s) left out of the summary: rerun to continue)")
 
 
-COLORS = {"ghs-screen": "C0", "random-screen": "C2", "ghs": "C9", "random": "C8"}
+COLORS = {
+    "ghs-screen": "C0",
+    "ghs-screen-4.2": "C1",
+    "random-screen": "C2",
+    "ghs": "C9",
+    "random": "C8",
+}
 
 
 def plot(saved: list[dict[str, Any]], args: argparse.Namespace) -> None:
