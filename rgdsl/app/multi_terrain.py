@@ -95,7 +95,7 @@ def search_evaluator(
 def as_recorded(evaluator: Any, meta: Any) -> tuple[Any, dict[str, Any]]:
     """``evaluator`` and the identity a store with ``meta`` should see for it: its own, with
     each terrain's contact record in the store's spelling where both name one contact model
-    (:func:`~rgdsl.mjcf.constants.same_contact`).
+    (:func:`~rgdsl.mjcf.contact.same_contact`).
 
     Stores made while the contact record still listed MuJoCo's default softness describe the
     same physics as today's shorter record; without this a resume refused them as another
@@ -221,7 +221,7 @@ def extend_store(
                 dict(overrides),
                 nthread=nthread,
                 actuator=actuator,
-                contact=contact or "mujoco",
+                contact=contact,
             )
             key = store.register_evaluator(name, _contact_as(sim.identity(), known.get(name)))
             evaluators.append((name, key, sim))

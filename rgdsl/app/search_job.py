@@ -178,7 +178,9 @@ def prepare_search(request: SearchRequest) -> SearchJob:
 
     r = request
     cls = get_backend(r.backend)
-    values = backend_settings(cls.Config, dict(r.options), r.iterations, r.store_path)
+    stored = _stored_meta(r.store_path)  # read once: the backend settings and the identity
+    started = {} if stored is None else dict(stored.search_config)
+    values = _with_kept(cls.Config, dict(r.options), r.iterations, started)
     config = cls.config_from_dict(values)
     grammar = load_grammar_arg(r.grammar)
     space = GrammarSpace(grammar, max_depth=r.depth)
@@ -193,7 +195,6 @@ def prepare_search(request: SearchRequest) -> SearchJob:
         screening=r.screening,
         contact=r.contact,
     )
-    stored = _stored_meta(r.store_path)
     evaluator, identity = (
         (evaluator, evaluator.identity()) if stored is None else as_recorded(evaluator, stored)
     )
@@ -255,11 +256,19 @@ def backend_settings(
     >>> backend_settings(GHSConfig, {"lr": 0.001}, 150, None)
     {'lr': 0.001, 'num_iterations': 150}
     """
+    meta = _stored_meta(store_path)
+    started = {} if meta is None else dict(meta.search_config)
+    return _with_kept(config_type, values, iterations, started)
+
+
+def _with_kept(
+    config_type: type, values: dict[str, Any], iterations: int, started: Mapping[str, Any]
+) -> dict[str, Any]:
+    """:func:`backend_settings` given the store's recorded backend settings ``started``."""
     names = {f.name for f in fields(config_type)}
     unset = [k for k in KEPT_ON_RESUME if k in names and k not in values]
     if not unset:
         return values
-    started = _started_with(store_path)
     out = dict(values)
     for key in unset:
         value = started.get(key)
@@ -268,13 +277,6 @@ def backend_settings(
         elif key == "num_iterations":
             out[key] = iterations
     return out
-
-
-def _started_with(store_path: Path | None) -> dict[str, Any]:
-    """The backend settings of the store at ``store_path`` (empty: no store, or one that
-    cannot be read, which Store.open_or_create then reports)."""
-    meta = _stored_meta(store_path)
-    return {} if meta is None else dict(meta.search_config)
 
 
 def _stored_meta(store_path: Path | None) -> SearchMeta | None:

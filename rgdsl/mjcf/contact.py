@@ -38,12 +38,6 @@ if TYPE_CHECKING:
 __all__ = ["CONTACT_MODELS", "ContactConfig", "same_contact"]
 
 Cone = Literal["pyramidal", "elliptic"]
-#: MuJoCo's own softness; a setting at this value is left out of :meth:`ContactConfig.identity`
-_MUJOCO_SOFTNESS: dict[str, object] = {
-    "impratio": 1.0,
-    "solref": [0.02, 1.0],
-    "solimp": [0.9, 0.95, 0.001, 0.5, 2.0],
-}
 
 
 @dataclass(frozen=True)
@@ -105,13 +99,12 @@ class ContactConfig:
     def identity(self) -> dict[str, object]:
         """The model as a store records it. A softness setting at MuJoCo's own value is left
         out, so every store made before those settings existed keeps its identity."""
-        softness = {
-            "impratio": self.impratio,
-            "solref": list(self.solref),
-            "solimp": list(self.solimp),
-        }
+        mujoco = CONTACT_MODELS["mujoco"]
         out: dict[str, object] = {"cone": self.cone, "noslip_iterations": self.noslip_iterations}
-        out.update({k: v for k, v in softness.items() if v != _MUJOCO_SOFTNESS[k]})
+        for name in ("impratio", "solref", "solimp"):
+            value = getattr(self, name)
+            if value != getattr(mujoco, name):
+                out[name] = list(value) if isinstance(value, tuple) else value
         return out
 
     @property
@@ -177,10 +170,9 @@ def same_contact(recorded: Mapping[str, object], current: Mapping[str, object]) 
     False
     """
 
-    def meaning(record: Mapping[str, object]) -> dict[str, object]:
-        return {k: v for k, v in record.items() if _MUJOCO_SOFTNESS.get(k, _NONE) != v}
+    from rgdsl.diag import ConfigError
 
-    return meaning(recorded) == meaning(current)
-
-
-_NONE = object()
+    try:  # the config spells every record one way: the softness at MuJoCo's values left out
+        return ContactConfig.of(recorded).identity() == ContactConfig.of(current).identity()
+    except ConfigError:  # a record this rgdsl cannot read names no model it knows
+        return False

@@ -144,12 +144,16 @@ class GrammarSpace:
 
     def _hash(self, graph: Any, known: dict[int, str] | None) -> str:
         key, strings = self._derive.canonical_hash_reusing(graph, known)
-        if strings is not None:
-            self._subtrees[key] = (graph, strings)
-            self._subtrees.move_to_end(key)
-            if len(self._subtrees) > SUBTREE_CACHE:
-                self._subtrees.popitem(last=False)
+        self._remember(key, graph, strings)
         return key
+
+    def _remember(self, key: str, graph: Any, strings: dict[int, str] | None) -> None:
+        if strings is None:
+            return
+        self._subtrees[key] = (graph, strings)
+        self._subtrees.move_to_end(key)
+        if len(self._subtrees) > SUBTREE_CACHE:
+            self._subtrees.popitem(last=False)
 
     def _strings(self, state: DesignState) -> dict[int, str] | None:
         """``state``'s subtree strings, from the cache or computed (``None``: not a tree)."""
@@ -157,9 +161,9 @@ class GrammarSpace:
         if hit is not None and hit[0] is state.graph:
             self._subtrees.move_to_end(state.key)
             return hit[1]
-        self._hash(state.graph, None)  # a search steps several actions of the same state
-        hit = self._subtrees.get(state.key)
-        return None if hit is None else hit[1]
+        strings = self._derive.canonical_hash_reusing(state.graph)[1]
+        self._remember(state.key, state.graph, strings)  # its other actions reuse them
+        return strings
 
     def actions(self, state: DesignState) -> list[int]:
         if state.depth >= self.max_depth:
